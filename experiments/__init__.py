@@ -1,0 +1,1 @@
+"""Runnable experiments of the virtual Iron Bird rig (each also runs as a script)."""

@@ -1,0 +1,85 @@
+"""Model updating: fit the article's structure and the sandbag placements to Table A.
+
+    ironbird calibrate-model [--stage structure|configs|all] [--configs 1,2,...] [--max-evals N]
+
+``structure`` fits the calibrated entries of models/ironbird/parameters.toml to the nominal
+measured frequencies; ``configs`` fits each configuration's sandbags (masses and positions)
+in models/ironbird/configurations.toml with the structure held. Both files are rewritten in
+place (atomically), then the committed survey table (rig/data/modal_survey_reference.csv) and
+the nominal MJCF (models/ironbird/) are regenerated. Takes tens of minutes on two cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from experiments.common import config_list
+from rig import calibration, configurations, params
+from rig.io import atomic_write_text
+from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS, MODEL_DIR, SURVEY_TABLE
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ironbird calibrate-model", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--stage", choices=("structure", "configs", "all", "none"), default="all",
+                   help="what to fit ('none' only regenerates the survey table and the MJCF)")
+    p.add_argument("--configs", type=config_list, default=list(range(1, 7)), help="sandbag configurations to fit (default 1-6)")
+    p.add_argument("--max-evals", type=int, default=300, help="model evaluations per least-squares run")
+    p.add_argument("--starts", type=int, default=4, help="seeded multi-starts per configuration")
+    p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
+    p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
+    return p
+
+
+def regenerate_outputs(prm: params.Parameters, configs: dict, parameters: Path) -> None:
+    """The committed survey table and the nominal MJCF, from the current files."""
+    from experiments import modal_survey
+    from rig.build import build_article
+    from rig.export import write_model
+
+    if parameters.resolve() == DEFAULT_PARAMETERS.resolve():
+        write_model(build_article(prm, configs[0]), MODEL_DIR)
+    args = modal_survey.build_parser().parse_args(["--config", "all", "--out", str(SURVEY_TABLE.parent / "survey_tmp"), "--rerun", "off", "--plots", "off",
+                                                   "--parameters", str(parameters)])
+    rows = modal_survey.run(args)
+    src = SURVEY_TABLE.parent / "survey_tmp" / "modal_survey.csv"
+    atomic_write_text(SURVEY_TABLE, src.read_text())
+    for f in src.parent.iterdir():
+        f.unlink()
+    src.parent.rmdir()
+    errs = np.array([r.error_pct for r in rows])
+    print(f"survey: cfg0 worst {np.max(np.abs(errs[:6])):.2f}%, all worst {np.max(np.abs(errs)):.2f}%, "
+          f"cfg1-6 mean |error| {np.mean(np.abs(errs[6:])):.2f}%")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        prm = params.load(args.parameters)
+        configs = configurations.load_all(prm, args.configurations)
+    except (params.ParameterError, configurations.ConfigurationError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.stage in ("structure", "all"):
+        fitted, res = calibration.calibrate_structure(prm, max_nfev=args.max_evals)
+        print(f"structure: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
+        params.write_values(args.parameters, {(s, k): fitted[s][k] for s, k, _, _ in calibration.STRUCTURE_FREE})
+        prm = params.load(args.parameters)
+    if args.stage in ("configs", "all"):
+        for cid in tqdm(args.configs, desc="sandbag fits", unit="config"):
+            fitted, res = calibration.calibrate_configuration(prm, configs[cid], max_nfev=args.max_evals, starts=args.starts, seed=cid)
+            print(f"cfg{cid}: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
+            configs[cid] = fitted
+            atomic_write_text(args.configurations, configurations.to_toml(configs))
+    regenerate_outputs(prm, configurations.load_all(prm, args.configurations), args.parameters)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,23 @@
+"""Argument helpers shared by the experiment scripts."""
+
+from __future__ import annotations
+
+import argparse
+
+from rig.reference import CONFIG_IDS
+
+
+def config_list(text: str) -> list[int]:
+    """'all', 'N' or 'N,M,...' -> configuration ids, refused with a clear message otherwise."""
+    if text == "all":
+        return list(CONFIG_IDS)
+    out = []
+    for part in text.split(","):
+        try:
+            cid = int(part)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"--config {text!r}: {part!r} is not a configuration number (0-6 or 'all')") from None
+        if cid not in CONFIG_IDS:
+            raise argparse.ArgumentTypeError(f"--config {text!r}: unknown configuration {cid} (expected 0-6 or 'all')")
+        out.append(cid)
+    return out

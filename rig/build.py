@@ -1,0 +1,116 @@
+"""Assemble the article in a configuration: static equilibrium, stinger alignment, modal damping.
+
+The steps follow the real rig's set-up: hang the article, let it settle under gravity, then
+re-align each stinger so its armature rests mid-stroke under the new attachment point; finally
+give the article its measured modal damping (Callahan 2019, Table A: 0.12, 0.12, 0.08, 0.08,
+0.02, 0.02) with one fixed tendon per table mode.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from rig import linear, modal
+from rig.article import STINGERS, ArticleModel, build_spec
+from rig.configurations import Configuration, validate
+from rig.params import Parameters
+from rig.reference import MODE_NAMES, damping_ratios
+
+
+def _settle(spec: mujoco.MjSpec, params: Parameters, qpos0: np.ndarray | None) -> tuple[mujoco.MjModel, np.ndarray]:
+    model = spec.compile()
+    return model, linear.equilibrium(model, np.zeros(model.nq) if qpos0 is None else qpos0)
+
+
+def _set_rest_lengths(spec: mujoco.MjSpec, params: Parameters) -> None:
+    """Set each coil spring's free length so the article hangs level at the design height.
+
+    As on the real rig (turnbuckles on the springs), the four spring forces are the
+    least-norm set that carries the weight with no net moment about the centre of mass.
+    """
+    s, st = params["suspension"], params["stinger"]
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    centre = model.body("fuselage_centre").id
+    weight = float(model.body_subtreemass[centre]) * 9.81
+    loads = [(weight, data.subtree_com[centre][:2])]
+    for name in STINGERS:  # each armature hangs on its stinger
+        loads.append((st["armature_mass"] * 9.81, data.site(f"{name}_attach").xpos[:2]))
+    total = sum(w for w, _ in loads)
+    cg = sum(w * xy for w, xy in loads) / total
+    feet = [t.name.removeprefix("spring_") for t in spec.tendons if t.name.startswith("spring_")]
+    xy = np.array([data.site(f"leg_{f}_foot").xpos[:2] for f in feet])
+    A = np.vstack([np.ones(len(feet)), xy[:, 0], xy[:, 1]])
+    forces = np.linalg.lstsq(A, total * np.array([1.0, cg[0], cg[1]]), rcond=None)[0]
+    if np.any(forces <= 0):
+        raise ValueError(f"the centre of mass {cg} lies outside the legs' footprint: a spring would push")
+    for f, force in zip(feet, forces):
+        free = s["spring_length"] - force / s["spring_stiffness"]
+        spec.tendon(f"spring_{f}").springlength = [free, free]
+    # The armature hangs from the wing on its stinger: tension m g at mid-stroke.
+    L0 = st["length"] - st["armature_mass"] * 9.81 / st["axial_stiffness"]
+    for a in spec.actuators:
+        if a.name.startswith("stinger_"):
+            a.biasprm[0] = st["axial_stiffness"] * L0
+
+
+def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.Modes, targets: np.ndarray) -> np.ndarray:
+    """One fixed tendon per table mode: length = modal coordinate, damping tops up to target.
+
+    The tendon's joint coefficients are M phi_k, so its length is the modal coordinate
+    eta_k = phi_k^T M q and its damping d_k adds d_k (M phi_k)(M phi_k)^T to the damping
+    matrix. d_k = 2 zeta_k w_k minus what the joints, springs and stingers already give.
+    MuJoCo applies tendon damping inside the implicit velocity update, so it is stable at
+    any step. Returns the damping coefficients d_k.
+    """
+    out = []
+    for name, zeta in zip(MODE_NAMES, targets):
+        i = modes.table[name]
+        phi = modes.shapes[:, i]
+        w = 2 * np.pi * modes.frequencies_hz[i]
+        d = 2 * zeta * w - float(phi @ modes.C @ phi)
+        if d <= 0:
+            raise ValueError(f"mode {name}: the article's own damping already exceeds the target {zeta}")
+        coef = modes.M @ phi
+        t = spec.add_tendon(name=f"modal_damper_{name}")
+        for j in range(model.njnt):
+            c = coef[model.jnt_dofadr[j]]
+            if abs(c) > 1e-12 * np.max(np.abs(coef)):
+                t.wrap_joint(model.joint(j).name, float(c))
+        t.damping = [d, 0, 0]
+        out.append(d)
+    return np.array(out)
+
+
+def build_article(params: Parameters, config: Configuration, wing_segments: int | None = None,
+                  damping: bool = True, source: str = "<memory>") -> ArticleModel:
+    """The article in ``config``, settled, aligned and damped, ready to simulate."""
+    validate(config, params, source)
+    spec, layout, assets = build_spec(params, config, wing_segments)
+    _set_rest_lengths(spec, params)
+    model, q = _settle(spec, params, None)
+
+    # Re-align the stingers (armatures mid-stroke, one stinger length under the attachment)
+    # until the armatures rest within a micrometre of mid-stroke.
+    arm = [model.joint(f"{n}_armature").qposadr[0] for n in STINGERS]
+    for _ in range(5):
+        data = mujoco.MjData(model)
+        data.qpos[:] = q
+        mujoco.mj_forward(model, data)
+        housings = {n: data.site(f"{n}_attach").xpos - np.array([0, 0, params["stinger"]["length"]]) for n in STINGERS}
+        spec, layout, assets = build_spec(params, config, wing_segments, housings)
+        _set_rest_lengths(spec, params)
+        model, q = _settle(spec, params, q)
+        if np.max(np.abs(q[arm])) < 1e-7:
+            break
+
+    if damping:
+        modes = modal.normal_modes(model, q)
+        add_modal_dampers(spec, model, modes, damping_ratios())
+        model = spec.compile()
+    key = spec.add_key(name="equilibrium", qpos=list(q))
+    key.qvel = [0.0] * model.nv
+    model = spec.compile()
+    return ArticleModel(spec, model, params, config, layout, q, assets)

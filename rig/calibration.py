@@ -1,0 +1,144 @@
+"""Model updating: fit structural parameters and sandbag placements to Table A.
+
+Two stages, as a test engineer updates an FE model:
+1. the bare article (configuration 0): sheet dimensions, fuselage stiffness and ballast,
+   within physically plausible bounds, so the six elastic frequencies match the measured ones;
+2. each sandbag configuration: the bags' masses and positions (on the wing surface, a few
+   pounds each) so its six frequencies match, with the structure held fixed.
+Residuals are relative frequency errors of the classified table modes (by shape, so a fit
+that swaps two modes is penalised, not rewarded).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.optimize
+
+from rig import linear, modal
+from rig.article import build_spec
+from rig.build import _set_rest_lengths
+from rig.configurations import Configuration, ConfigurationError, Sandbag, chord_at, validate
+from rig.params import ParameterError, Parameters
+from rig.reference import MODE_NAMES, measured_frequencies_hz
+
+# (section, key, lower, upper): what the structure calibration may move, and how far.
+STRUCTURE_FREE = (
+    ("wing", "semi_span", 0.55, 0.85),
+    ("wing", "root_chord", 0.30, 0.78),
+    ("wing", "tip_chord", 0.15, 0.60),
+    ("wing", "root_thickness", 0.0015, 0.0060),
+    ("wing", "tip_thickness", 0.0010, 0.0060),
+    ("wing", "tip_pod_mass", 0.0, 2.0),
+    ("fuselage", "height", 0.05, 0.14),
+    ("fuselage", "wall_thickness", 0.0010, 0.0040),
+    ("fuselage", "centre_width", 0.30, 0.80),
+    ("fuselage", "forward_length", 0.35, 0.90),
+    ("fuselage", "aft_length", 0.50, 1.10),
+    ("fuselage", "bending_stiffness_factor", 0.02, 1.0),
+    ("fuselage", "torsion_stiffness_factor", 0.02, 1.0),
+    ("fuselage", "nose_ballast", 0.0, 4.0),
+    ("fuselage", "centre_ballast", 0.0, 20.0),
+    ("fuselage", "centre_ballast_offset", 0.03, 0.37),
+    ("tail", "ballast", 0.0, 4.0),
+)
+BAG_MASS = (0.45, 2.5)  # kg, 1 to 5.5 lb
+
+
+def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None) -> np.ndarray:
+    """The six table-mode frequencies (Hz) of the undamped, settled article (no re-alignment)."""
+    spec, _, _ = build_spec(params, config, wing_segments)
+    _set_rest_lengths(spec, params)
+    model = spec.compile()
+    q = linear.equilibrium(model, np.zeros(model.nq))
+    modes = modal.normal_modes(model, q)
+    return np.array([modes.frequencies_hz[modes.table[n]] for n in MODE_NAMES])
+
+
+@dataclass
+class FitResult:
+    frequencies_hz: np.ndarray
+    errors_pct: np.ndarray
+    evaluations: int
+
+
+def _residual(freqs_fn, target: np.ndarray):
+    def fn(x):
+        try:
+            f = freqs_fn(x)
+        except (modal.ClassificationError, linear.EquilibriumError, ParameterError, ConfigurationError, ValueError):
+            return np.full(len(target), 1.0)
+        return f / target - 1.0
+    return fn
+
+
+def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 0, x0: np.ndarray | None = None) -> tuple[Parameters, FitResult]:
+    target = measured_frequencies_hz(0)
+    lo = np.array([b[2] for b in STRUCTURE_FREE])
+    hi = np.array([b[3] for b in STRUCTURE_FREE])
+    x0 = np.clip([params[s][k] for s, k, _, _ in STRUCTURE_FREE] if x0 is None else x0, lo, hi)
+    nominal = Configuration(0, "nominal")
+
+    def to_params(u):
+        x = lo + (hi - lo) * np.asarray(u)
+        values = {(s, k): v for (s, k, _, _), v in zip(STRUCTURE_FREE, x)}
+        box = values[("fuselage", "centre_width")]
+        values[("fuselage", "centre_ballast_offset")] = min(values[("fuselage", "centre_ballast_offset")], box / 2 - 0.03)
+        return params.replace(values)
+
+    fn = _residual(lambda u: table_frequencies(to_params(u), nominal), target)
+    res = scipy.optimize.least_squares(fn, (x0 - lo) / (hi - lo), bounds=(0, 1), diff_step=1e-3,
+                                       max_nfev=max_nfev, verbose=verbose)
+    fitted = to_params(res.x)
+    f = table_frequencies(fitted, nominal)
+    return fitted, FitResult(f, 100 * (f / target - 1), res.nfev)
+
+
+def _bags_from(u: np.ndarray, params: Parameters, wings: tuple[str, ...]) -> tuple[Sandbag, ...]:
+    """Unit-box variables (span, chord, mass per bag) -> sandbags kept on the wing surface."""
+    semi = params["wing"]["semi_span"]
+    bags = []
+    for i, wing in enumerate(wings):
+        us, uc, um = u[3 * i: 3 * i + 3]
+        mass = BAG_MASS[0] + (BAG_MASS[1] - BAG_MASS[0]) * um
+        half = Sandbag(wing, 0.0, 0.5, mass).footprint / 2 + 1e-4
+        span = half + (semi - 2 * half) * us
+        c = chord_at(params, span)
+        chord = half / c + (1 - 2 * half / c) * uc
+        bags.append(Sandbag(wing, float(span), float(chord), float(mass)))
+    return tuple(bags)
+
+
+def _unit_from(bags: tuple[Sandbag, ...], params: Parameters) -> np.ndarray:
+    semi = params["wing"]["semi_span"]
+    u = []
+    for b in bags:
+        half = b.footprint / 2 + 1e-4
+        c = chord_at(params, b.span)
+        u += [(b.span - half) / (semi - 2 * half), (b.chord_fraction - half / c) / (1 - 2 * half / c),
+              (b.mass - BAG_MASS[0]) / (BAG_MASS[1] - BAG_MASS[0])]
+    return np.clip(u, 0, 1)
+
+
+def calibrate_configuration(params: Parameters, config: Configuration, max_nfev: int = 150,
+                            starts: int = 4, seed: int = 0, verbose: int = 0) -> tuple[Configuration, FitResult]:
+    """Fit the bags' (span, chord fraction, mass) of ``config`` to its Table A column.
+
+    Multi-start (seeded) from the current placement and random ones; keeps the best.
+    """
+    target = measured_frequencies_hz(config.id)
+    wings = tuple(b.wing for b in config.sandbags)
+    fn = _residual(lambda u: table_frequencies(params, replace(config, sandbags=_bags_from(u, params, wings))), target)
+    rng = np.random.default_rng(seed)
+    inits = [_unit_from(config.sandbags, params)] + [rng.uniform(0.1, 0.9, 3 * len(wings)) for _ in range(starts - 1)]
+    best, nfev = None, 0
+    for u0 in inits:
+        res = scipy.optimize.least_squares(fn, u0, bounds=(0, 1), diff_step=1e-3, max_nfev=max_nfev, verbose=verbose)
+        nfev += res.nfev
+        if best is None or res.cost < best.cost:
+            best = res
+    fitted = replace(config, sandbags=_bags_from(best.x, params, wings))
+    validate(fitted, params)
+    f = table_frequencies(params, fitted)
+    return fitted, FitResult(f, 100 * (f / target - 1), nfev)

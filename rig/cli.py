@@ -1,0 +1,29 @@
+"""The ``ironbird`` command: one subcommand per script in experiments/."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+COMMANDS = {
+    "modal-survey": ("experiments.modal_survey", "modal survey per configuration vs the measured frequencies"),
+    "calibrate-model": ("experiments.calibrate_model", "fit structure and sandbag placements to Table A"),
+    "build-model": ("experiments.build_model", "write the article as MJCF (article.xml, scene.xml, meshes)"),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0] in ("-h", "--help") or argv[0] not in COMMANDS:
+        lines = [f"  {name:<18}{help_}" for name, (_, help_) in COMMANDS.items()]
+        print("usage: ironbird COMMAND [options]\n\nThe virtual Iron Bird rig.\n\ncommands:\n" + "\n".join(lines))
+        if argv and argv[0] not in ("-h", "--help"):
+            print(f"\nerror: unknown command {argv[0]!r}", file=sys.stderr)
+            return 2
+        return 0
+    module = importlib.import_module(COMMANDS[argv[0]][0])
+    return module.main(argv[1:])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
