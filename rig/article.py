@@ -112,6 +112,21 @@ def _elastic_joints(body: mujoco.MjsBody, name: str, axes: dict[str, tuple[float
                        stiffness=k, damping=2 * damping_ratio * k / w_ref)
 
 
+def wing_section_stiffness(E_plate: float, E: float, G: float, chord: float, t: float, flange: float) -> tuple[float, float]:
+    """Bending E I (about the chord line's centroid) and St-Venant G J of the wing section (N m^2).
+
+    A flat sheet of chord c and thickness t with both edges bent down into flanges of depth
+    h (an open channel): I = c t^3/12 + c t zc^2 + 2 [t h^3/12 + t h (h/2 - zc)^2] about the
+    centroid zc = h^2/(c + 2h) below the sheet; J = (c + 2h) t^3 / 3 (thin open section).
+    The bare sheet bends as a plate (E / (1 - nu^2), anticlastic curvature restrained); the
+    flanges as beams (E).
+    """
+    zc = flange ** 2 / (chord + 2 * flange)
+    EI = E_plate * (chord * t ** 3 / 12 + chord * t * zc ** 2) + E * 2 * (t * flange ** 3 / 12 + t * flange * (flange / 2 - zc) ** 2)
+    GJ = G * (chord + 2 * flange) * t ** 3 / 3
+    return EI, GJ
+
+
 def build_spec(params: Parameters, config: Configuration, wing_segments: int | None = None,
                housings: dict[str, np.ndarray] | None = None) -> tuple[mujoco.MjSpec, Layout, dict[str, bytes]]:
     """The article's MjSpec (no modal dampers yet) and its mesh assets.
@@ -183,7 +198,8 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
             _mesh_geom(spec, body, name, geometry.box_tube(ell, bw, bh, tw, sx), assets, rho)
             parent, pos = body, [sx * ell, 0, 0]
         if end == "nose" and f["nose_ballast"] > 0:
-            _box(parent, "nose_ballast", (0.03, bw / 2 - tw, bh / 2 - tw), (ell - 0.03, 0, 0), f["nose_ballast"])
+            for side, sy in SIDES.items():
+                _box(parent, f"nose_ballast_{side}", (0.03, 0.02, 0.02), (ell - 0.03, sy * f["nose_ballast_offset"], -bh / 2 - 0.02), f["nose_ballast"] / 2)
         if end == "tail":
             t = tail["sheet_thickness"]
             stab = geometry.plate((tail["stabiliser_chord"], tail["stabiliser_span"], t), (-ell + tail["stabiliser_chord"] / 2, 0, -bh / 2 - t / 2))
@@ -191,7 +207,8 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
             _mesh_geom(spec, parent, "stabiliser", stab, assets, rho)
             _mesh_geom(spec, parent, "fin", fin, assets, rho)
             if tail["ballast"] > 0:
-                _box(parent, "tail_ballast", (0.03, bw / 2 - tw, bh / 2 - tw), (-ell + 0.03, 0, 0), tail["ballast"])
+                for side, sy in SIDES.items():
+                    _box(parent, f"tail_ballast_{side}", (0.03, 0.02, 0.015), (-ell + tail["stabiliser_chord"] / 2, sy * tail["ballast_offset"], -bh / 2 - t - 0.015), tail["ballast"] / 2)
 
     # Wings: chains of tapered sheet segments, joints at each segment's inboard edge on the
     # mid-chord line (the elastic axis of a flat sheet).
@@ -202,13 +219,16 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
             s0, s1 = i * ell, (i + 1) * ell
             c0, c1 = layout.chord_at(s0), layout.chord_at(s1)
             t0, t1 = layout.thickness_at(s0), layout.thickness_at(s1)
-            EI = E_plate * c0 * t0 ** 3 / 12
-            GJ = G * c0 * t0 ** 3 / 3
+            EI, GJ = wing_section_stiffness(E_plate, mat["youngs_modulus"], G, c0, t0, w["edge_flange"])
             name = wing_body(side, i)
             body = parent.add_body(name=name, pos=pos)
             _elastic_joints(body, name, {"bending": (1, 0, 0), "torsion": (0, 1, 0)},
                             {"bending": EI / ell, "torsion": GJ / ell}, w["joint_damping_ratio"])
             _mesh_geom(spec, body, name, geometry.tapered_plate(ell, c0, c1, t0, t1, sy), assets, rho)
+            if w["edge_flange"] > 0:
+                for edge, ex in (("le", 1.0), ("te", -1.0)):
+                    flange = geometry.edge_flange(ell, c0, c1, t0, t1, w["edge_flange"], sy, ex)
+                    _mesh_geom(spec, body, f"{name}_{edge}_flange", flange, assets, rho)
             parent, pos = body, [0, sy * ell, 0]
         # Tip bar and the two accelerometer sites on the last segment.
         tip_body, ct, tt = parent, layout.chord_at(w["semi_span"]), layout.thickness_at(w["semi_span"])

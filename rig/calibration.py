@@ -31,6 +31,7 @@ STRUCTURE_FREE = (
     ("wing", "root_thickness", 0.0015, 0.0060),
     ("wing", "tip_thickness", 0.0010, 0.0060),
     ("wing", "tip_pod_mass", 0.0, 2.0),
+    ("wing", "edge_flange", 0.0, 0.04),
     ("fuselage", "height", 0.05, 0.14),
     ("fuselage", "wall_thickness", 0.0010, 0.0040),
     ("fuselage", "centre_width", 0.30, 0.80),
@@ -41,7 +42,9 @@ STRUCTURE_FREE = (
     ("fuselage", "nose_ballast", 0.0, 4.0),
     ("fuselage", "centre_ballast", 0.0, 20.0),
     ("fuselage", "centre_ballast_offset", 0.03, 0.37),
+    ("fuselage", "nose_ballast_offset", 0.02, 0.25),
     ("tail", "ballast", 0.0, 4.0),
+    ("tail", "ballast_offset", 0.02, 0.22),
 )
 BAG_MASS = (0.45, 2.5)  # kg, 1 to 5.5 lb
 
@@ -80,16 +83,18 @@ def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 
     x0 = np.clip([params[s][k] for s, k, _, _ in STRUCTURE_FREE] if x0 is None else x0, lo, hi)
     nominal = Configuration(0, "nominal")
 
+    # Unit variables live in [1, 2] so relative finite-difference steps never vanish.
     def to_params(u):
-        x = lo + (hi - lo) * np.asarray(u)
+        x = lo + (hi - lo) * (np.asarray(u) - 1.0)
         values = {(s, k): v for (s, k, _, _), v in zip(STRUCTURE_FREE, x)}
         box = values[("fuselage", "centre_width")]
         values[("fuselage", "centre_ballast_offset")] = min(values[("fuselage", "centre_ballast_offset")], box / 2 - 0.03)
+        values[("wing", "tip_chord")] = min(values[("wing", "tip_chord")], values[("wing", "root_chord")])
         return params.replace(values)
 
     fn = _residual(lambda u: table_frequencies(to_params(u), nominal), target)
-    res = scipy.optimize.least_squares(fn, (x0 - lo) / (hi - lo), bounds=(0, 1), diff_step=1e-3,
-                                       max_nfev=max_nfev, verbose=verbose)
+    res = scipy.optimize.least_squares(fn, 1.0 + (x0 - lo) / (hi - lo), bounds=(1, 2), diff_step=1e-3,
+                                       xtol=1e-12, ftol=1e-12, max_nfev=max_nfev, verbose=verbose)
     fitted = to_params(res.x)
     f = table_frequencies(fitted, nominal)
     return fitted, FitResult(f, 100 * (f / target - 1), res.nfev)

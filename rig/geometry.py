@@ -29,6 +29,20 @@ def tapered_plate(length: float, chord0: float, chord1: float, t0: float, t1: fl
     return mesh
 
 
+def edge_flange(length: float, chord0: float, chord1: float, t0: float, t1: float, depth: float, side: float, edge: float) -> trimesh.Trimesh:
+    """The flange bent down along the leading (edge=+1) or trailing (edge=-1) edge of a segment."""
+    y1 = side * length
+    v = []
+    for y, c, t in ((0.0, chord0, t0), (y1, chord1, t1)):
+        x_out = edge * c / 2
+        for x in (x_out, x_out - edge * t):
+            for z in (-t / 2, -t / 2 - depth):
+                v.append((x, y, z))
+    mesh = trimesh.convex.convex_hull(np.array(v))
+    mesh.fix_normals()
+    return mesh
+
+
 def box_tube(length: float, width: float, height: float, wall: float, direction: float) -> trimesh.Trimesh:
     """A welded rectangular box section from x=0 to x=direction*length, one closed shell."""
     def ring(x: float, w: float, h: float) -> list[tuple[float, float, float]]:

@@ -24,17 +24,17 @@ SCHEMA: dict[str, dict[str, str]] = {
     "material": {"youngs_modulus": "Pa", "shear_modulus": "Pa", "density": "kg/m^3"},
     "wing": {
         "semi_span": "m", "root_chord": "m", "tip_chord": "m", "root_thickness": "m",
-        "tip_thickness": "m", "segments": "1", "joint_damping_ratio": "1", "tip_pod_mass": "kg",
+        "tip_thickness": "m", "edge_flange": "m", "segments": "1", "joint_damping_ratio": "1", "tip_pod_mass": "kg",
     },
     "fuselage": {
         "width": "m", "height": "m", "wall_thickness": "m", "centre_length": "m", "centre_width": "m",
         "forward_length": "m", "aft_length": "m", "segments": "1",
         "bending_stiffness_factor": "1", "torsion_stiffness_factor": "1",
-        "nose_ballast": "kg", "centre_ballast": "kg", "centre_ballast_offset": "m",
+        "nose_ballast": "kg", "nose_ballast_offset": "m", "centre_ballast": "kg", "centre_ballast_offset": "m",
     },
     "tail": {
         "stabiliser_span": "m", "stabiliser_chord": "m", "fin_height": "m", "fin_chord": "m",
-        "sheet_thickness": "m", "ballast": "kg",
+        "sheet_thickness": "m", "ballast": "kg", "ballast_offset": "m",
     },
     "suspension": {
         "leg_length": "m", "leg_diameter": "m", "leg_wall": "m", "leg_x": "m", "leg_y": "m",
@@ -56,7 +56,7 @@ FRACTION_ENTRIES = {
 }
 # Entries that may be zero (a ballast left off, a damping switched off).
 MAY_BE_ZERO = {
-    ("wing", "joint_damping_ratio"), ("wing", "tip_pod_mass"), ("fuselage", "nose_ballast"),
+    ("wing", "joint_damping_ratio"), ("wing", "tip_pod_mass"), ("wing", "edge_flange"), ("fuselage", "nose_ballast"),
     ("fuselage", "centre_ballast"), ("tail", "ballast"), ("suspension", "spring_damping"),
     ("stinger", "axial_damping"), ("stinger", "armature_damping"),
 }
@@ -161,6 +161,11 @@ def validate(params: Parameters) -> None:
         raise ParameterError(f"{params.source}: [fuselage] centre_width = {f['centre_width']!r} m is narrower than the fuselage")
     if not f["centre_ballast_offset"] <= f["centre_width"] / 2 - 0.03:
         raise ParameterError(f"{params.source}: [fuselage] centre_ballast_offset = {f['centre_ballast_offset']!r} m lies outside the wing box")
+    t = params["tail"]
+    if not t["ballast_offset"] <= t["stabiliser_span"] / 2 - 0.03:
+        raise ParameterError(f"{params.source}: [tail] ballast_offset = {t['ballast_offset']!r} m lies off the stabiliser")
+    if not f["nose_ballast_offset"] <= 0.25:
+        raise ParameterError(f"{params.source}: [fuselage] nose_ballast_offset = {f['nose_ballast_offset']!r} m: the cross bar is at most 0.5 m long")
     if w["root_chord"] > f["centre_length"]:
         raise ParameterError(
             f"{params.source}: [wing] root_chord = {w['root_chord']!r} m is longer than the wing box "

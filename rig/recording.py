@@ -1,0 +1,98 @@
+"""A Rerun recording (.rrd) that animates the article's table modes, for viewing offline.
+
+Entity layout (all lengths in m, world frame: x forward, y left, z up):
+
+- ``/rig/visual_geometries/<body>/<geom>``: the meshes, boxes and cylinders (static), and
+  ``/rig/bodies/<body>``: their body poses per frame, both logged by ``rerun_loader_mjcf``
+  (it keeps bodies flat under ``bodies/``; each geom is attached to its body's transform frame);
+- ``/rig/accelerometers``: the four wing-tip accelerometer sites (points, per frame);
+- ``/modes/<name>/frequency_hz``: the mode's natural frequency (Hz), on the frames it plays;
+- ``/modes/log``: a text entry where each mode starts.
+
+Timeline ``mode_frame`` (sequence): the modes play one after another, ``cycles`` periods of
+``frames_per_cycle`` frames each, qpos = qpos_eq + a sin(2 pi j / frames_per_cycle) shape.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+from rerun_loader_mjcf import MJCFLogger, MJCFRecorder
+
+from rig.article import ACCELEROMETERS, ArticleModel
+from rig.modal import Modes
+from rig.plots import mode_scale, poses
+from rig.reference import MODE_NAMES
+
+TIMELINE = "mode_frame"
+ROOT = "/rig"
+
+
+def blueprint(frames_per_second: float = 20.0) -> rrb.Blueprint:
+    """Opens on the 3D view of the article, with the mode frequency and log underneath, and
+    plays the ``mode_frame`` timeline in a loop at ``frames_per_second``."""
+    return rrb.Blueprint(
+        rrb.Vertical(
+            rrb.Spatial3DView(name="Iron Bird", origin="/", contents=f"{ROOT}/**"),
+            rrb.Horizontal(
+                rrb.TimeSeriesView(name="Mode frequency (Hz)", origin="/modes"),
+                rrb.TextLogView(name="Modes", origin="/modes/log"),
+            ),
+            row_shares=[4, 1],
+        ),
+        rrb.TimePanel(timeline=TIMELINE, fps=frames_per_second, play_state="playing", loop_mode="all"),
+    )
+
+
+def record_mode_shapes(article: ArticleModel, modes: Modes, path, names=MODE_NAMES, cycles: int = 2,
+                       frames_per_cycle: int = 40, amplitude_m: float = 0.05) -> Path:
+    """Write ``path`` (.rrd): the article animated in each table mode of ``names`` in turn.
+
+    The shape is scaled so that the largest vertical wing-tip displacement is ``amplitude_m``
+    (m). The file is saved under a temporary name and renamed into place when complete.
+    Returns the path; the ``mode_frame`` timeline holds len(names) * cycles * frames_per_cycle frames.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    model = article.model
+    rec = rr.RecordingStream(f"ironbird_{article.config.name}_modes")
+    rec.save(tmp, default_blueprint=blueprint())
+    try:
+        rec.set_log_tick_enabled(False)  # only the mode_frame timeline
+        rec.set_log_time_enabled(False)
+        rec.log(ROOT, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        logger = MJCFLogger(model, entity_path_prefix=ROOT)
+        rec.set_time(TIMELINE, sequence=0)
+        logger.log_model(recording=rec)  # geometry (static) + poses at model.qpos0
+
+        frame, bodies = 0, MJCFRecorder(logger, timeline_name=TIMELINE, recording=rec)
+        phases = 2 * np.pi * np.arange(cycles * frames_per_cycle) / frames_per_cycle
+        for name in names:
+            i = modes.table[name]
+            f_hz, shape = float(modes.frequencies_hz[i]), modes.shapes[:, i]
+            a = mode_scale(article, shape, amplitude_m)
+            rec.set_time(TIMELINE, sequence=frame)
+            rec.log("/modes/log", rr.TextLog(f"{name}: {f_hz:.2f} Hz, tip amplitude {amplitude_m * 1e3:.0f} mm"))
+            for phase in phases:
+                rec.set_time(TIMELINE, sequence=frame)
+                data = poses(model, article.qpos_eq + a * np.sin(phase) * shape)
+                bodies.record(data, sequence=frame)  # batched logger.log_data(data)
+                rec.log(f"{ROOT}/accelerometers", rr.Points3D(
+                    [data.site(s).xpos for s in ACCELEROMETERS], labels=list(ACCELEROMETERS),
+                    colors=[220, 20, 60], radii=0.012))
+                rec.log(f"/modes/{name}/frequency_hz", rr.Scalars(f_hz))
+                frame += 1
+        bodies.flush()
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        rec.disconnect()
+        tmp.unlink(missing_ok=True)
+        raise
+    return path

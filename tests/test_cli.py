@@ -1,0 +1,31 @@
+"""The ironbird command and its modal-survey subcommand."""
+
+import csv
+
+import pytest
+
+from rig import cli
+
+
+def test_modal_survey_writes_tables(tmp_path, capsys):
+    assert cli.main(["modal-survey", "--config", "0", "--out", str(tmp_path), "--rerun", "off", "--plots", "off"]) == 0
+    with (tmp_path / "modal_survey.csv").open() as fh:
+        reader = csv.DictReader(fh)
+        assert reader.fieldnames[:7] == ["config", "mode", "name", "frequency_hz", "damping_ratio", "measured_frequency_hz", "error_pct"]
+        rows = list(reader)
+    assert [r["name"] for r in rows][0] == "bending_1_sym" and len(rows) == 6
+    assert "frequency (Hz)" in (tmp_path / "modal_survey.md").read_text()
+    assert not list(tmp_path.glob("*.partial"))
+
+
+def test_unknown_configuration_is_refused(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["modal-survey", "--config", "9", "--out", str(tmp_path)])
+    assert exc.value.code == 2
+    assert "unknown configuration 9" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+
+def test_unknown_command(capsys):
+    assert cli.main(["fly"]) == 2
+    assert "unknown command 'fly'" in capsys.readouterr().err

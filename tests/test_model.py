@@ -1,0 +1,49 @@
+"""The article model: loads from the committed MJCF, hangs statically, suspension below 1.5 Hz."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from rig import modal
+from rig.article import ACCELEROMETERS, STINGERS
+from rig.paths import MODEL_DIR
+
+
+def test_committed_mjcf_loads_and_matches_the_builder(nominal):
+    model = mujoco.MjModel.from_xml_path(str(MODEL_DIR / "scene.xml"))
+    assert model.nbody == nominal.model.nbody and model.njnt == nominal.model.njnt
+    assert model.ntendon == nominal.model.ntendon and model.nsensor == nominal.model.nsensor
+    # Same masses: the committed copy is the calibrated nominal article.
+    np.testing.assert_allclose(model.body_mass, nominal.model.body_mass, rtol=1e-6)
+    assert model.nkey == 1 and model.key("equilibrium").qpos.shape == (model.nq,)
+
+
+def test_instrumentation_present(nominal):
+    m = nominal.model
+    for a in ACCELEROMETERS:
+        assert m.sensor(a).type == mujoco.mjtSensor.mjSENS_ACCELEROMETER
+    for s in STINGERS:
+        assert m.joint(f"{s}_armature").type == mujoco.mjtJoint.mjJNT_SLIDE
+        assert m.sensor(f"force_{s}").type == mujoco.mjtSensor.mjSENS_ACTUATORFRC
+
+
+def test_equilibrium_is_static(nominal):
+    m = nominal.model
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("equilibrium").id)
+    for _ in range(2000):  # one second
+        mujoco.mj_step(m, d)
+    assert np.max(np.abs(d.qvel)) < 1e-6
+    assert np.max(np.abs(d.qpos - nominal.qpos_eq)) < 1e-7
+    # At rest each accelerometer feels +1 g along the wing normal, the stinger holds its armature.
+    np.testing.assert_allclose([d.sensor(a).data[2] for a in ACCELEROMETERS], 9.81, rtol=1e-3)
+    for s in STINGERS:
+        assert abs(d.qpos[m.joint(f"{s}_armature").qposadr[0]]) < 1e-6  # mid-stroke
+        assert d.sensor(f"force_{s}").data[0] == pytest.approx(-nominal.params["stinger"]["armature_mass"] * 9.81, rel=1e-3)
+
+
+def test_rigid_body_modes_below_1p5_hz(nominal):
+    modes = modal.normal_modes(nominal.model, nominal.qpos_eq)
+    rigid = modes.frequencies_hz[:6]
+    assert np.all(rigid < 1.5), rigid
+    assert modes.frequencies_hz[6] > 3.0  # the first elastic mode is well clear

@@ -1,0 +1,86 @@
+"""Mode-shape pictures (PNG) and the Rerun recording (.rrd), checked with Rerun's own tools."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from rerun.chunk import RrdReader
+
+from rig import build, modal, params, plots, recording
+from rig.configurations import Configuration
+from rig.reference import MODE_NAMES
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+RERUN_CLI = Path(sys.executable).with_name("rerun")
+
+
+@pytest.fixture(scope="module")
+def article():
+    # Built here rather than from conftest's fixtures so that only configuration 0 is loaded.
+    return build.build_article(params.load(), Configuration(0, "nominal"))
+
+
+@pytest.fixture(scope="module")
+def modes(article):
+    return modal.normal_modes(article.model, article.qpos_eq)
+
+
+def _check_png(path: Path) -> None:
+    assert path.read_bytes()[:8] == PNG_SIGNATURE
+    assert path.stat().st_size > 20_000  # a drawing, not a blank canvas
+    with Image.open(path) as im:
+        im.verify()
+    with Image.open(path) as im:
+        assert im.width >= 600 and im.height >= 400
+        assert len(np.unique(np.asarray(im.convert("L")))) > 20
+
+
+def test_mode_shape_pngs(article, modes, tmp_path):
+    paths = plots.plot_mode_shapes(article, modes, tmp_path)
+    assert [p.name for p in paths] == [f"mode_{k}_{n}.png" for k, n in enumerate(MODE_NAMES, start=1)]
+    for p in paths:
+        _check_png(p)
+    _check_png(plots.render_article_png(article, tmp_path / "article.png"))
+    assert sorted(tmp_path.iterdir()) == sorted(paths + [tmp_path / "article.png"])  # no temporaries left
+
+
+def test_mode_scale_sets_the_tip_amplitude(article, modes):
+    shape = modes.shapes[:, modes.table["bending_1_sym"]]
+    a = plots.mode_scale(article, shape, 0.05)
+    tips = modal.site_vertical_jacobian(article.model, article.qpos_eq) @ (a * shape)
+    assert np.max(np.abs(tips)) == pytest.approx(0.05)
+
+
+def test_mode_recording(article, modes, tmp_path):
+    cycles, frames_per_cycle = 2, 8
+    path = recording.record_mode_shapes(article, modes, tmp_path / "modes.rrd", cycles=cycles,
+                                        frames_per_cycle=frames_per_cycle)
+    assert sorted(tmp_path.iterdir()) == [path]  # saved atomically, no temporaries left
+
+    verify = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
+    assert verify.returncode == 0, verify.stdout + verify.stderr
+
+    reader = RrdReader(path)
+    assert len(reader.recordings()) == 1 and len(reader.blueprints()) == 1
+    schema = reader.store().schema()
+    assert [c.name for c in schema.index_columns()] == [recording.TIMELINE]
+    entities = set(schema.entity_paths())
+    bodies = [article.model.body(b).name for b in range(1, article.model.nbody)]
+    assert {f"/rig/bodies/{b}" for b in bodies} <= entities
+    assert {"/rig/visual_geometries/wing_left_1/wing_left_1", "/rig/visual_geometries/fuselage_centre/fuselage_centre",
+            "/rig/accelerometers", "/modes/log"} <= entities
+    assert {f"/modes/{n}/frequency_hz" for n in MODE_NAMES} <= entities
+
+    frames: dict[str, list] = {}
+    for chunk in reader.stream():
+        if not chunk.is_static and recording.TIMELINE in chunk.timeline_names:
+            frames.setdefault(chunk.entity_path, []).extend(chunk.to_record_batch().column(recording.TIMELINE).to_pylist())
+    n = len(MODE_NAMES) * cycles * frames_per_cycle
+    for entity in ("/rig/bodies/wing_left_10", "/rig/bodies/wing_right_10", "/rig/accelerometers"):
+        assert sorted(set(frames[entity])) == list(range(n)), entity
+    per_mode = cycles * frames_per_cycle
+    for k, name in enumerate(MODE_NAMES):
+        assert sorted(frames[f"/modes/{name}/frequency_hz"]) == list(range(k * per_mode, (k + 1) * per_mode))
