@@ -279,6 +279,12 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
         spring.biastype = mujoco.mjtBias.mjBIAS_AFFINE
         spring.biasprm[:3] = [st["axial_stiffness"] * st["length"], -st["axial_stiffness"], -st["axial_damping"]]
         spring.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE  # gain 0: ctrl has no effect
+        # The voice-coil force on the armature (N, positive up): the rig's drive chain sets ctrl.
+        coil = spec.add_actuator(name=f"coil_{name}", target=f"{name}_armature", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        coil.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        coil.gainprm[0] = 1.0
+        coil.biastype = mujoco.mjtBias.mjBIAS_NONE
+        coil.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         spec.add_sensor(name=f"force_{name}", type=mujoco.mjtSensor.mjSENS_ACTUATORFRC, objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname=f"stinger_{name}")
         spec.add_sensor(name=f"encoder_{name}", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=f"{name}_armature")
 

@@ -9,6 +9,9 @@ COMMANDS = {
     "modal-survey": ("experiments.modal_survey", "modal survey per configuration vs the measured frequencies"),
     "calibrate-model": ("experiments.calibrate_model", "fit structure and sandbag placements to Table A"),
     "build-model": ("experiments.build_model", "write the article as MJCF (article.xml, scene.xml, meshes)"),
+    "calibrate-actuators": ("experiments.calibrate_actuators", "virtual test stand: voltage-to-force calibration of the four stingers"),
+    "run": ("experiments.run", "one experiment on the rig (500 Hz DAQ loop), recorded to HDF5 and Rerun"),
+    "bench": ("experiments.bench", "benchmark: bare stepping vs open- and closed-loop experiments"),
 }
 
 
