@@ -1,0 +1,53 @@
+"""The NI PCI-6229 data acquisition card as the rig sees it: 500 Hz, 16-bit, +/-10 V.
+
+Analog inputs and outputs share the same converter model: a sample is clipped to the range and
+rounded to the nearest code. Codes run from -2**15 to 2**15 - 1, so the most positive value a
+channel can hold is one LSB below +range (+9.999695 V), as on the real card.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SAMPLE_RATE_HZ = 500.0
+RANGE_V = 10.0
+BITS = 16
+
+
+class DriveLimitError(ValueError):
+    """A requested analog-output drive lies outside the DAQ's +/-10 V range (or is not finite)."""
+
+
+def lsb_v(range_v: float = RANGE_V, bits: int = BITS) -> float:
+    """One converter step (V): 2 range / 2**bits (0.305 mV for +/-10 V, 16 bits)."""
+    return 2.0 * range_v / 2 ** bits
+
+
+def quantize(volts, range_v: float = RANGE_V, bits: int = BITS) -> np.ndarray:
+    """Volts (any shape) as the converter holds them: clipped to the range, rounded to the LSB.
+
+    Non-finite samples are refused: a NaN on an output would otherwise become an arbitrary code.
+    """
+    v = np.asarray(volts, dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise DriveLimitError(f"non-finite sample {v[~np.isfinite(v)].flat[0]!r} given to the {bits}-bit converter")
+    q = lsb_v(range_v, bits)
+    codes = np.clip(np.round(v / q), -(2 ** (bits - 1)), 2 ** (bits - 1) - 1)
+    return codes * q
+
+
+def check_drive(volts, where: str) -> np.ndarray:
+    """Refuse a drive beyond +/-10 V before it reaches the card; returns it as a float array.
+
+    Raises DriveLimitError naming the worst value, its index and ``where`` it came from (e.g.
+    "excitation 'sine-dwell', input 1"); the real card would silently clip it.
+    """
+    v = np.asarray(volts, dtype=float)
+    bad = ~np.isfinite(v) | (np.abs(np.nan_to_num(v, nan=np.inf)) > RANGE_V)
+    if np.any(bad):
+        mag = np.where(bad, np.abs(np.nan_to_num(v, nan=np.inf)), -1.0)
+        idx = np.unravel_index(int(np.argmax(mag)), v.shape) if v.ndim else ()
+        worst = v[idx] if v.ndim else float(v)
+        at = "" if v.ndim == 0 else f" at index {int(idx[0])}" if v.ndim == 1 else f" at index {tuple(int(i) for i in idx)}"
+        raise DriveLimitError(f"{where}: drive {worst:+.4g} V{at} is outside the DAQ's +/-{RANGE_V:g} V analog-output range")
+    return v
