@@ -185,9 +185,9 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
     # Flexible fuselage: forward and aft chains of box sections.
     Ib = (bw * bh ** 3 - (bw - 2 * tw) * (bh - 2 * tw) ** 3) / 12
     Am, pm = (bw - tw) * (bh - tw), 2 * ((bw - tw) + (bh - tw))
-    EI_f = mat["youngs_modulus"] * Ib * f["bending_stiffness_factor"]
     GJ_f = G * 4 * Am ** 2 * tw / pm * f["torsion_stiffness_factor"]
     for part, sx, length, end in (("fwd", 1.0, f["forward_length"], "nose"), ("aft", -1.0, f["aft_length"], "tail")):
+        EI_f = mat["youngs_modulus"] * Ib * f[f"{'forward' if part == 'fwd' else 'aft'}_bending_stiffness_factor"]
         ell = length / layout.fuselage_segments
         parent, pos = centre, [sx * f["centre_length"] / 2, 0, 0]
         for i in range(layout.fuselage_segments):
@@ -234,7 +234,8 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
         tip_body, ct, tt = parent, layout.chord_at(w["semi_span"]), layout.thickness_at(w["semi_span"])
         inset = params["accelerometer"]["edge_inset"]
         if w["tip_pod_mass"] > 0:
-            _box(tip_body, f"tip_bar_{side}", (ct / 2, 0.008, 0.006), (0, sy * (ell - 0.008), tt / 2 + 0.006), w["tip_pod_mass"])
+            # A compact block on the elastic axis: adds mass, not pitch inertia.
+            _box(tip_body, f"tip_pod_{side}", (0.02, 0.015, 0.01), (0, sy * (ell - 0.015), tt / 2 + 0.01), w["tip_pod_mass"])
         for accel, (aside, edge) in ACCEL_SITES.items():
             if aside == side:
                 x = (ct / 2 - inset) * (1 if edge == "le" else -1)

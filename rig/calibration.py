@@ -32,48 +32,67 @@ STRUCTURE_FREE = (
     ("wing", "tip_thickness", 0.0010, 0.0060),
     ("wing", "tip_pod_mass", 0.0, 2.0),
     ("wing", "edge_flange", 0.0, 0.04),
-    ("fuselage", "height", 0.05, 0.14),
+    ("fuselage", "width", 0.04, 0.16),
+    ("fuselage", "height", 0.02, 0.14),
     ("fuselage", "wall_thickness", 0.0010, 0.0040),
     ("fuselage", "centre_width", 0.30, 0.80),
     ("fuselage", "forward_length", 0.35, 0.90),
     ("fuselage", "aft_length", 0.50, 1.10),
-    ("fuselage", "bending_stiffness_factor", 0.02, 1.0),
-    ("fuselage", "torsion_stiffness_factor", 0.02, 1.0),
-    ("fuselage", "nose_ballast", 0.0, 4.0),
+    ("fuselage", "forward_bending_stiffness_factor", 0.3, 1.0),
+    ("fuselage", "aft_bending_stiffness_factor", 0.3, 1.0),
+    ("fuselage", "torsion_stiffness_factor", 0.3, 1.0),
+    ("fuselage", "nose_ballast", 0.0, 8.0),
     ("fuselage", "centre_ballast", 0.0, 20.0),
     ("fuselage", "centre_ballast_offset", 0.03, 0.37),
     ("fuselage", "nose_ballast_offset", 0.02, 0.25),
-    ("tail", "ballast", 0.0, 4.0),
-    ("tail", "ballast_offset", 0.02, 0.22),
+    ("tail", "ballast", 0.0, 8.0),
+    ("tail", "ballast_offset", 0.02, 0.27),
 )
 BAG_MASS = (0.45, 2.5)  # kg, 1 to 5.5 lb
 
 
-def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None) -> np.ndarray:
-    """The six table-mode frequencies (Hz) of the undamped, settled article (no re-alignment)."""
+VISIBLE_LIMIT_HZ = 32.0  # no other wing mode may show at the tips below this (the 2-29 Hz table band)
+
+
+def _survey(params: Parameters, config: Configuration, wing_segments: int | None = None) -> modal.Modes:
     spec, _, _ = build_spec(params, config, wing_segments)
     _set_rest_lengths(spec, params)
     model = spec.compile()
-    q = linear.equilibrium(model, np.zeros(model.nq))
-    modes = modal.normal_modes(model, q)
+    return modal.normal_modes(model, linear.equilibrium(model, np.zeros(model.nq)))
+
+
+def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None) -> np.ndarray:
+    """The six table-mode frequencies (Hz) of the undamped, settled article (no re-alignment)."""
+    modes = _survey(params, config, wing_segments)
     return np.array([modes.frequencies_hz[modes.table[n]] for n in MODE_NAMES])
 
 
-@dataclass
-class FitResult:
-    frequencies_hz: np.ndarray
-    errors_pct: np.ndarray
-    evaluations: int
+def extra_visible_modes(modes: modal.Modes) -> list[tuple[float, float]]:
+    """(frequency Hz, visibility) of non-table modes below VISIBLE_LIMIT_HZ, visibility being
+    the tip-displacement norm relative to the weakest table mode's (mass-normalised shapes)."""
+    table = {float(modes.frequencies_hz[i]) for i in modes.table.values()}
+    weakest = min(np.linalg.norm(m.tip_displacement) for m in modes.described if m.frequency_hz in table)
+    return [(m.frequency_hz, float(np.linalg.norm(m.tip_displacement) / weakest)) for m in modes.described
+            if m.frequency_hz not in table and m.frequency_hz < VISIBLE_LIMIT_HZ]
 
 
-def _residual(freqs_fn, target: np.ndarray):
-    def fn(x):
+def _fit_residual(params: Parameters, config: Configuration, target: np.ndarray) -> np.ndarray:
+    """Relative frequency errors, plus a smooth penalty for other modes that the tip
+    accelerometers would see inside the table band (they would crowd the identification)."""
+    modes = _survey(params, config)
+    f = np.array([modes.frequencies_hz[modes.table[n]] for n in MODE_NAMES])
+    penalty = sum(max(0.0, vis - 0.3) * (1.0 - fx / VISIBLE_LIMIT_HZ) for fx, vis in extra_visible_modes(modes))
+    return np.append(f / target - 1.0, 0.5 * penalty)
+
+
+def _residual(fn, size: int):
+    """Wrap a residual so trial points the model cannot take (unclassifiable, off-wing) score badly."""
+    def wrapped(x):
         try:
-            f = freqs_fn(x)
+            return fn(x)
         except (modal.ClassificationError, linear.EquilibriumError, ParameterError, ConfigurationError, ValueError):
-            return np.full(len(target), 1.0)
-        return f / target - 1.0
-    return fn
+            return np.full(size, 1.0)
+    return wrapped
 
 
 def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 0, x0: np.ndarray | None = None) -> tuple[Parameters, FitResult]:
@@ -92,8 +111,8 @@ def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 
         values[("wing", "tip_chord")] = min(values[("wing", "tip_chord")], values[("wing", "root_chord")])
         return params.replace(values)
 
-    fn = _residual(lambda u: table_frequencies(to_params(u), nominal), target)
-    res = scipy.optimize.least_squares(fn, 1.0 + (x0 - lo) / (hi - lo), bounds=(1, 2), diff_step=1e-3,
+    fn = _residual(lambda u: _fit_residual(to_params(u), nominal, target), len(target) + 1)
+    res = scipy.optimize.least_squares(fn, 1.0 + (x0 - lo) / (hi - lo), bounds=(1, 2), diff_step=3e-3,
                                        xtol=1e-12, ftol=1e-12, max_nfev=max_nfev, verbose=verbose)
     fitted = to_params(res.x)
     f = table_frequencies(fitted, nominal)
@@ -134,7 +153,7 @@ def calibrate_configuration(params: Parameters, config: Configuration, max_nfev:
     """
     target = measured_frequencies_hz(config.id)
     wings = tuple(b.wing for b in config.sandbags)
-    fn = _residual(lambda u: table_frequencies(params, replace(config, sandbags=_bags_from(u, params, wings))), target)
+    fn = _residual(lambda u: _fit_residual(params, replace(config, sandbags=_bags_from(u, params, wings)), target), len(target) + 1)
     rng = np.random.default_rng(seed)
     inits = [_unit_from(config.sandbags, params)] + [rng.uniform(0.1, 0.9, 3 * len(wings)) for _ in range(starts - 1)]
     best, nfev = None, 0

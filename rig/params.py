@@ -29,7 +29,7 @@ SCHEMA: dict[str, dict[str, str]] = {
     "fuselage": {
         "width": "m", "height": "m", "wall_thickness": "m", "centre_length": "m", "centre_width": "m",
         "forward_length": "m", "aft_length": "m", "segments": "1",
-        "bending_stiffness_factor": "1", "torsion_stiffness_factor": "1",
+        "forward_bending_stiffness_factor": "1", "aft_bending_stiffness_factor": "1", "torsion_stiffness_factor": "1",
         "nose_ballast": "kg", "nose_ballast_offset": "m", "centre_ballast": "kg", "centre_ballast_offset": "m",
     },
     "tail": {
