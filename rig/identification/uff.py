@@ -1,0 +1,122 @@
+"""FRF export: universal file format dataset 58 (pyuff) and MATLAB .mat (scipy.io.savemat).
+
+UFF: one dataset 58 record per output-input pair (function type 4, FRF), complex double
+values on an even frequency axis in Hz (start and step are printed with 6 significant
+digits by the format, so the axis reads back to about 1e-5 relative; pyuff's uneven form is
+no more precise). Response
+nodes are the accelerometers (default 1..4, direction +3: wing-normal, positive up), reference
+nodes the inputs (default 101, 102, ..., +3). Units are labels on the record (``output_units``,
+``input_units``, e.g. "in/s^2" per "V" or "N"); the specific data types are acceleration (12)
+over excitation force (13) when the input unit is N, general (1) otherwise (UFF has no code for
+volts). Files are written atomically: a temporary name in the same folder, then os.replace.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pyuff
+import scipy.io
+
+from rig.io import atomic_path
+
+FORCE_UNITS = ("N", "lbf")
+
+
+def _tmp_beside(path: Path) -> Path:
+    """A fresh, non-existent name beside ``path`` (pyuff must create the file itself)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    os.close(fd)
+    os.unlink(tmp)
+    return Path(tmp)
+
+
+def write_uff58(path, f_hz, H, *, output_units: str = "in/s^2", input_units: str = "V",
+                output_names: Sequence[str] | None = None, input_names: Sequence[str] | None = None,
+                response_nodes: Sequence[int] | None = None, reference_nodes: Sequence[int] | None = None,
+                description: str = "") -> int:
+    """Write H (nf, no, ni) on f_hz (nf,) Hz as no * ni dataset-58 records; returns the count."""
+    f = np.asarray(f_hz, dtype=float)
+    H = np.asarray(H, dtype=complex)
+    if H.ndim != 3 or H.shape[0] != f.size:
+        raise ValueError(f"FRF must be (nf, no, ni) with nf = {f.size}, got shape {H.shape}")
+    if f.size < 2 or np.any(np.diff(f) <= 0):
+        raise ValueError("frequency axis must hold at least 2 strictly increasing values (Hz)")
+    _, no, ni = H.shape
+    rnodes = list(response_nodes or range(1, no + 1))
+    qnodes = list(reference_nodes or range(101, 101 + ni))
+    onames = list(output_names or [f"out{o + 1}" for o in range(no)])
+    inames = list(input_names or [f"in{i + 1}" for i in range(ni)])
+    if len(rnodes) != no or len(onames) != no or len(qnodes) != ni or len(inames) != ni:
+        raise ValueError(f"need {no} output and {ni} input nodes/names for an FRF of shape {H.shape}")
+    force = input_units in FORCE_UNITS
+    sets = []
+    for o in range(no):
+        for i in range(ni):
+            sets.append(pyuff.prepare_58(
+                binary=0, func_type=4, rsp_node=int(rnodes[o]), rsp_dir=3, ref_node=int(qnodes[i]), ref_dir=3,
+                rsp_ent_name=onames[o][:10], ref_ent_name=inames[i][:10],
+                id1=f"FRF {onames[o]} / {inames[i]}"[:80], id2=description[:80] or "NONE",
+                id4=f"{output_units} per {input_units}"[:80],
+                abscissa_spacing=1, abscissa_spec_data_type=18, abscissa_axis_units_lab="Hz",
+                ordinate_spec_data_type=12, ordinate_len_unit_exp=1, ordinate_axis_units_lab=output_units[:20],
+                orddenom_spec_data_type=13 if force else 1, orddenom_force_unit_exp=1 if force else 0,
+                orddenom_axis_units_lab=input_units[:20], data=H[:, o, i].copy(), x=f.copy()))
+    path = Path(path)
+    tmp = _tmp_beside(path)
+    try:
+        pyuff.UFF(str(tmp)).write_sets(sets, mode="overwrite")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return len(sets)
+
+
+def read_uff58(path) -> dict:
+    """Read the dataset-58 records back: {"f_hz" (nf,), "H" (nf, no, ni), "response_nodes",
+    "reference_nodes", "output_units", "input_units", "n_records"}; outputs and inputs are
+    ordered by node number."""
+    u = pyuff.UFF(str(path))
+    recs = [d for d in u.read_sets() if d.get("type") == 58] if u.get_n_sets() else []
+    if isinstance(recs, dict):
+        recs = [recs]
+    if not recs:
+        raise ValueError(f"{path}: no dataset 58 records")
+    rn = sorted({int(d["rsp_node"]) for d in recs})
+    qn = sorted({int(d["ref_node"]) for d in recs})
+    f = np.asarray(recs[0]["x"], dtype=float)
+    H = np.full((f.size, len(rn), len(qn)), np.nan, dtype=complex)
+    for d in recs:
+        H[:, rn.index(int(d["rsp_node"])), qn.index(int(d["ref_node"]))] = d["data"]
+    return {"f_hz": f, "H": H, "response_nodes": rn, "reference_nodes": qn,
+            "output_units": recs[0].get("ordinate_axis_units_lab", "").strip(),
+            "input_units": recs[0].get("orddenom_axis_units_lab", "").strip(), "n_records": len(recs)}
+
+
+def save_mat(path, f_hz, H, *, coherence=None, modes=None, output_units: str = "in/s^2",
+             input_units: str = "V", extra: dict | None = None) -> None:
+    """MATLAB .mat of the FRFs and the identified model, atomically.
+
+    Variables: f_hz (nf, 1) Hz; H (nf, no, ni) complex; coherence (nf, no, ni) if given; units;
+    from ``modes`` (an Identification or anything with f_hz, zeta, poles, residues, names):
+    frequency_hz, damping_ratio, poles (rad/s), residues (m, no, ni), shapes (m, no), names.
+    """
+    data = {"f_hz": np.asarray(f_hz, dtype=float)[:, None], "H": np.asarray(H, dtype=complex),
+            "output_units": output_units, "input_units": input_units}
+    if coherence is not None:
+        data["coherence"] = np.asarray(coherence, dtype=float)
+    if modes is not None:
+        data.update(frequency_hz=np.asarray(modes.f_hz, dtype=float), damping_ratio=np.asarray(modes.zeta, dtype=float),
+                    poles_rad_s=np.asarray(modes.poles, dtype=complex), residues=np.asarray(modes.residues, dtype=complex),
+                    shapes=np.asarray(modes.shapes, dtype=complex),
+                    names=np.array(list(getattr(modes, "names", [])), dtype=object))
+    data.update(extra or {})
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            scipy.io.savemat(fh, data, do_compression=True)

@@ -1,0 +1,284 @@
+"""Identification algorithms on synthetic data from a known modal model (no rig needed).
+
+The model: six modes at Table A's nominal frequencies and damping, shapes at the four
+accelerometers [left LE, left TE, right LE, right TE] of the classes their names say, two
+inputs (the gust stingers, one per wing), acceleration outputs in V (1 V/g level) per V,
+discretised exactly (ZOH, as the DAQ's DAC holds its output) and simulated at 500 Hz for a
+periodic linear chirp 1-40 Hz on one input at a time, with the thesis's correlated
+accelerometer noise V (V^2) added.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.io
+from scipy.signal import bilinear, cont2discrete, freqz, lfilter, lti, step
+
+from rig.identification import FIT_BAND_HZ, IdentificationError, identify, mac_matrix
+from rig.identification.damping import step_damping
+from rig.identification.frf import compensate_single_pole, estimate_frf, estimate_frf_records
+from rig.identification.lscf import plscf
+from rig.identification.shapes import UNCLASSIFIED, classify, realise
+from rig.identification.stabilisation import plot_stabilisation
+from rig.identification.plots import plot_frf
+from rig.identification.uff import read_uff58, save_mat, write_uff58
+from rig.reference import MODE_NAMES, damping_ratios, measured_frequencies_hz, noise_covariance_v2
+
+FS = 500.0
+F_HZ = measured_frequencies_hz(0)          # 5.3, 7.2, 11.78, 12.73, 23.5, 29.0
+ZETA = damping_ratios()                    # 0.12, 0.12, 0.08, 0.08, 0.02, 0.02
+PHI = np.array([                           # [left LE, left TE, right LE, right TE]
+    [1.00, 0.78, 0.97, 0.82],              # bending_1_sym: all alike
+    [1.00, 0.85, -0.95, -0.80],            # bending_1_asym: wings opposed
+    [0.70, -0.90, 0.72, -0.88],            # torsion_1_sym: LE against TE, wings alike
+    [0.80, -0.75, -0.78, 0.80],            # torsion_1_asym
+    [1.00, 0.35, 0.95, 0.40],              # bending_2_sym: more chordwise variation
+    [0.90, 0.30, -0.95, -0.35],            # bending_2_asym
+])
+# stingers at 30 % chord from the LE of each wing: participation of each mode per input
+L = np.column_stack([0.7 * PHI[:, 0] + 0.3 * PHI[:, 1], 0.7 * PHI[:, 2] + 0.3 * PHI[:, 3]])
+GAIN = 2 * ZETA * np.array([0.8, 0.8, 1.2, 1.2, 0.5, 0.5])  # peaks of 0.6-1 V/V at resonance
+NPER, REPS = 4096, 8                                        # chirp period = Welch segment, 8 periods
+
+
+def modal_filters(f_hz=F_HZ):
+    """ZOH discretisation of s^2 / (s^2 + 2 zeta wn s + wn^2) per mode: (b, a)."""
+    out = []
+    for f, z in zip(f_hz, ZETA):
+        wn = 2 * np.pi * f
+        b, a, _ = cont2discrete(([1, 0, 0], [1, 2 * z * wn, wn ** 2]), 1 / FS, method="zoh")
+        out.append((np.ravel(b), a))
+    return out
+
+
+def simulate(u, seed, f_hz=F_HZ):
+    """Outputs (n, 4) V for inputs u (n, 2) V, plus correlated noise of covariance V (V^2)."""
+    y = np.zeros((u.shape[0], 4))
+    for k, (b, a) in enumerate(modal_filters(f_hz)):
+        for j in range(u.shape[1]):
+            if np.any(u[:, j]):
+                y += np.outer(lfilter(b, a, u[:, j]), PHI[k] * GAIN[k] * L[k, j])
+    rng = np.random.default_rng(seed)
+    return y + rng.multivariate_normal(np.zeros(4), noise_covariance_v2(), size=u.shape[0])
+
+
+def exact_frf(f_hz):
+    """The discrete model's FRF (nf, 4, 2), (V/V)."""
+    H = np.zeros((len(f_hz), 4, 2), dtype=complex)
+    for k, (b, a) in enumerate(modal_filters()):
+        _, h = freqz(b, a, worN=np.asarray(f_hz), fs=FS)
+        H += h[:, None, None] * (PHI[k] * GAIN[k])[None, :, None] * L[k][None, None, :]
+    return H
+
+
+def periodic_chirp(f0=1.0, f1=40.0):
+    """Linear chirp f0 -> f1 Hz over one NPER-sample period, repeated REPS times, 1 V; f1 is
+    nudged so each period holds whole cycles (no jump at the wrap)."""
+    tp = NPER / FS
+    f1 = 2 * round(tp * (f0 + f1) / 2) / tp - f0
+    t = (np.arange(NPER * REPS) % NPER) / FS
+    return np.sin(2 * np.pi * (f0 * t + (f1 - f0) * t ** 2 / (2 * tp)))
+
+
+def chirp_records(seed, f_hz=F_HZ):
+    """The test: one record per input, the chirp on that input, the other at zero."""
+    c = periodic_chirp()
+    recs = []
+    for j in range(2):
+        u = np.zeros((c.size, 2))
+        u[:, j] = c
+        recs.append((u, simulate(u, seed=seed + j, f_hz=f_hz)))
+    return recs
+
+
+@pytest.fixture(scope="module")
+def records():
+    return chirp_records(seed=10)
+
+
+@pytest.fixture(scope="module")
+def frf(records):
+    return estimate_frf_records(records, FS)
+
+
+@pytest.fixture(scope="module")
+def ident(frf):
+    return identify(frf.f_hz, frf.H1)
+
+
+def test_frf_matches_exact_model(frf):
+    band = (frf.f_hz >= FIT_BAND_HZ[0]) & (frf.f_hz <= FIT_BAND_HZ[1])
+    He = exact_frf(frf.f_hz[band])
+    coh = frf.coherence[band]
+    assert frf.H1.shape == (NPER // 2 + 1, 4, 2) and frf.n_averages >= 20
+    assert np.median(coh) > 0.98 and np.mean(coh > 0.9) > 0.8  # low only near antiresonances
+    near = np.any(np.abs(frf.f_hz[band, None] / F_HZ - 1) < 0.02, axis=1)
+    assert np.percentile(coh[near], 5) > 0.95, np.percentile(coh[near], 5)
+    good = coh > 0.9
+    err = np.abs(frf.H1[band] - He) / np.abs(He)
+    assert np.median(err[good]) < 0.03 and np.percentile(err[good], 90) < 0.08
+    for Hx in (frf.H2, frf.Hv):  # the SISO-column alternatives agree with H1 where coherent
+        assert np.median((np.abs(Hx[band] - He) / np.abs(He))[good]) < 0.04
+    assert np.all(frf.multiple_coherence[band] >= 0) and np.median(frf.multiple_coherence[band]) > 0.98
+
+
+def test_simultaneous_mimo_h1():
+    # both inputs at once, uncorrelated random signals: the matrix H1 separates them
+    rng = np.random.default_rng(3)
+    u = rng.standard_normal((40 * 4096 // 4, 2))
+    y = simulate(u, seed=4)
+    est = estimate_frf(u, y, FS, nperseg=2048)
+    k = (est.f_hz >= 4) & (est.f_hz <= 32)
+    err = np.abs(est.H1[k] - exact_frf(est.f_hz[k])) / np.abs(exact_frf(est.f_hz[k]))
+    assert np.median(err) < 0.1
+    assert est.coherence is None and est.multiple_coherence.shape == (est.f_hz.size, 4)
+
+
+def test_identifies_all_six_modes(ident):
+    assert ident.names == list(MODE_NAMES)  # frequency order = table order for the nominal set
+    df = ident.f_hz / F_HZ - 1
+    dz = ident.zeta / ZETA - 1
+    macs = np.diag(mac_matrix(ident.shapes, PHI))
+    print("\nfrequency error %:", np.round(100 * df, 3), "\ndamping error %:", np.round(100 * dz, 2),
+          "\nMAC:", np.round(macs, 5))
+    assert np.all(np.abs(df) < 0.01)
+    assert np.all(np.abs(dz) < 0.15)
+    assert np.all(macs >= 0.9)
+    assert all(p.n_orders >= 0.4 * len(ident.diagram.orders) for p in ident.picks)
+
+
+@pytest.mark.parametrize("config", range(1, 7))
+def test_identifies_every_configuration(config):
+    # Table A's frequencies of each sandbag configuration as the truth (same damping, shapes):
+    # close pairs such as 10.03 / 10.35 Hz (configuration 3) are separated by their symmetry
+    f_true = measured_frequencies_hz(config)
+    recs = chirp_records(seed=100 * config, f_hz=f_true)
+    est = estimate_frf_records(recs, FS)
+    ident = identify(est.f_hz, est.H1)
+    assert ident.names == list(MODE_NAMES)
+    assert np.all(np.abs(ident.f_hz / f_true - 1) < 0.01)
+    assert np.all(np.abs(ident.zeta / ZETA - 1) < 0.15)
+    assert np.all(np.diag(mac_matrix(ident.shapes, PHI)) >= 0.9)
+
+
+def test_out_of_band_sensor_pole_is_tolerated(records):
+    # the ADXL203's 50 Hz single-pole output filter, left in the data (not compensated): the
+    # odd residual terms absorb its phase, poles and shapes stay put
+    b, a = bilinear([1.0], [1 / (2 * np.pi * 50.0), 1.0], fs=FS)
+    est = estimate_frf_records([(u, lfilter(b, a, y, axis=0)) for u, y in records], FS)
+    ident = identify(est.f_hz, est.H1)
+    assert ident.names == list(MODE_NAMES)
+    assert np.all(np.abs(ident.f_hz / F_HZ - 1) < 0.01) and np.all(np.abs(ident.zeta / ZETA - 1) < 0.15)
+    assert np.all(np.diag(mac_matrix(ident.shapes, PHI)) >= 0.98)
+    comp = identify(est.f_hz, compensate_single_pole(est, 50.0).H1)
+    assert np.all(np.diag(mac_matrix(comp.shapes, PHI)) >= 0.99)
+
+
+def test_model_reproduces_the_frf(frf, ident):
+    band = (frf.f_hz >= FIT_BAND_HZ[0]) & (frf.f_hz <= FIT_BAND_HZ[1])
+    assert ident.fit_error(frf.f_hz, frf.H1) < 0.03
+    assert np.all(ident.shape_consistency > 0.99)
+
+
+def test_bad_inputs_are_refused(records):
+    u, y = records[0]
+    with pytest.raises(ValueError, match="shorter than the segment length nperseg = 4096"):
+        estimate_frf(u[:1000], y[:1000], FS)
+    with pytest.raises(ValueError, match=r"band \(18, 2000\) rad/s .* Nyquist = 1570.8 rad/s"):
+        estimate_frf(u, y, FS, band_rad_s=(18, 2000))
+    with pytest.raises(ValueError, match=r"band \(0, 180\) rad/s"):
+        estimate_frf(u, y, FS, band_rad_s=(0, 180))
+    with pytest.raises(ValueError, match="input u has 32768 samples but output y has 32767"):
+        estimate_frf(u, y[:-1], FS)
+    with pytest.raises(ValueError, match="non-finite"):
+        estimate_frf(u, np.where(np.arange(y.shape[0])[:, None] == 7, np.nan, y), FS)
+    with pytest.raises(ValueError, match="input.s. 2 carry no signal in any record"):
+        estimate_frf_records([records[0], records[0]], FS)
+    with pytest.raises(ValueError, match="input.s. 2 are driven by no record"):
+        estimate_frf_records(records, FS, driven=[0, 0])
+    f = np.linspace(0, 50, 400)
+    with pytest.raises(ValueError, match="fit band 2-60 Hz reaches outside the FRF's lines"):
+        plscf(f, exact_frf(f), range(6, 20), band_hz=(2, 60))
+    with pytest.raises(ValueError, match="model order 5 is too small for 6 modes.*p >= 6"):
+        plscf(f, exact_frf(f), range(5, 20))
+    with pytest.raises(ValueError, match="model order 2 is too small"):
+        identify(f, exact_frf(f), orders=[2, 3, 4])
+
+
+def test_too_few_modes_reported():
+    # an FRF with three modes only: six cannot be picked, and saying so beats a wrong table
+    f = np.arange(0, 250, FS / 4096)
+    H = np.zeros((f.size, 4, 2), dtype=complex)
+    jw = 2j * np.pi * f
+    for k in (0, 2, 4):
+        wn = 2 * np.pi * F_HZ[k]
+        H += (jw ** 2 / (jw ** 2 + 2 * ZETA[k] * wn * jw + wn ** 2))[:, None, None] * np.outer(PHI[k], L[k])
+    with pytest.raises(IdentificationError, match="only 3 physical mode"):
+        identify(f, H)
+
+
+def test_classification_is_scale_and_phase_invariant():
+    rng = np.random.default_rng(1)
+    perm = rng.permutation(6)
+    shapes = PHI[perm] * (rng.uniform(0.5, 2, (6, 1)) * np.exp(1j * rng.uniform(-3, 3, (6, 1))))
+    names = classify(F_HZ[perm], shapes)
+    assert names == [MODE_NAMES[i] for i in perm]
+    # a third symmetric torsion mode has no table name: reported, not renamed
+    extra = classify(np.r_[F_HZ, 30.0], np.vstack([PHI, PHI[2]]))
+    assert extra[-1] == UNCLASSIFIED
+    assert np.allclose(realise(PHI[3] * np.exp(0.7j)), PHI[3] / np.linalg.norm(PHI[3]))
+
+
+@pytest.mark.parametrize("f, zeta", [(5.3, 0.12), (12.73, 0.08), (23.5, 0.02)])
+@pytest.mark.parametrize("kind", ["displacement", "acceleration"])
+def test_step_response_damping(f, zeta, kind):
+    wn = 2 * np.pi * f
+    t = np.arange(0, 8, 1 / FS)
+    num = [wn ** 2] if kind == "displacement" else [1, 0, 0]
+    _, y = step(lti(num, [1, 2 * zeta * wn, wn ** 2]), T=t)
+    y = np.r_[np.zeros(50), y[:-50]]
+    y += 0.002 * np.max(np.abs(y)) * np.random.default_rng(0).standard_normal(y.size)
+    r = step_damping(y, FS, t_step=0.1)
+    assert abs(r.zeta_log_decrement / zeta - 1) < 0.05
+    assert abs(r.zeta_settling / zeta - 1) < 0.15  # settling time is coarse: +/- a half cycle
+    assert abs(r.damped_frequency_hz / (f * np.sqrt(1 - zeta ** 2)) - 1) < 0.01
+    assert r.reference == ("step" if kind == "displacement" else "peak")
+
+
+def test_step_damping_refuses_no_oscillation():
+    with pytest.raises(ValueError, match="decaying peaks"):
+        step_damping(np.r_[np.zeros(100), 1 - np.exp(-np.arange(2000) / 50)], FS, t_step=0.2)
+
+
+def test_uff_and_mat_export(tmp_path, frf, ident):
+    import pyuff
+
+    path = tmp_path / "frf_cfg0.uff"
+    n = write_uff58(path, frf.f_hz, frf.H1, output_units="in/s^2", input_units="V",
+                    output_names=["accel_1", "accel_2", "accel_3", "accel_4"],
+                    input_names=["gust_left", "gust_right"], description="synthetic nominal")
+    assert n == 8 and sorted(p.name for p in tmp_path.iterdir()) == ["frf_cfg0.uff"]  # no temp left
+    uff = pyuff.UFF(str(path))
+    assert uff.get_n_sets() == 8 and set(uff.get_set_types()) == {58}
+    back = read_uff58(path)
+    assert back["n_records"] == 8 and back["H"].shape == frf.H1.shape
+    assert back["output_units"] == "in/s^2" and back["input_units"] == "V"
+    np.testing.assert_allclose(back["f_hz"], frf.f_hz, rtol=1e-5, atol=1e-6)  # 6 digits: start, step
+    np.testing.assert_allclose(back["H"], frf.H1, rtol=1e-9, atol=1e-14)
+
+    mat = tmp_path / "frf_cfg0.mat"
+    save_mat(mat, frf.f_hz, frf.H1, coherence=frf.coherence, modes=ident)
+    m = scipy.io.loadmat(mat)
+    assert m["H"].shape == frf.H1.shape and m["residues"].shape == (6, 4, 2)
+    np.testing.assert_allclose(m["frequency_hz"].ravel(), ident.f_hz)
+    assert [str(np.ravel(s)[0]) for s in np.ravel(m["names"])] == list(MODE_NAMES)  # a cell array
+
+
+def test_plots_are_written(tmp_path, frf, ident):
+    stab, frfp = tmp_path / "stabilisation.png", tmp_path / "frf.png"
+    plot_stabilisation(stab, ident.diagram, ident.picks, frf.f_hz, frf.H1, names=ident.names)
+    plot_frf(frfp, frf.f_hz, frf.H1, model_H=ident.model.frf(frf.f_hz), coherence=frf.coherence,
+             units="(V/V)", input_names=["gust_left", "gust_right"], band_hz=FIT_BAND_HZ)
+    for p in (stab, frfp):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000
