@@ -1,0 +1,127 @@
+"""Benchmark: bare physics stepping against the rig's open- and closed-loop experiments.
+
+    ironbird bench [--config N] [--duration S] [--seed K] [--repeat R] [--timestep S]
+
+On one model (the article with the rig's stiction applied), measures
+- bare ``mj_step`` throughput: one call of nstep = all the steps, and a Python loop of
+  ``mj_step(nstep=substeps)`` per 500 Hz sample (the loop's floor), both at rest; and the
+  same loop with the coil forces of the chirp below written into ``ctrl`` (the physics alone
+  costs more when driven: the armatures' stiction makes the constraint solver iterate);
+- the open-loop experiment (a chirp on both gust inputs; drive chain precomputed, physics by
+  ``mujoco.rollout``), and the same through the per-sample loop;
+- the closed-loop experiment (the same chirp, a random stable 10-state controller with 4 inputs
+  and 2 outputs in the loop).
+Each as physics steps per second, real-time factor (simulated s per wall s, tare included) and
+cost ratio to bare stepping (wall time per physics step / bare's). Goal: closed loop <= 1.5x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+
+import mujoco
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ironbird bench", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--config", type=int, default=0, help="configuration 0-6 (default 0)")
+    p.add_argument("--duration", type=float, default=10.0, help="experiment length (s, default 10)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--repeat", type=int, default=3, help="best of this many timings per row (default 3)")
+    p.add_argument("--timestep", type=float, default=None, help="override the physics step (s; default the parameter file's)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if not args.duration > 0:
+        print(f"error: --duration {args.duration}: must be positive", file=sys.stderr)
+        return 2
+    import numpy as np
+
+    from rig import actuators, configurations, daq, params, runner, signals
+    from rig.build import build_article
+
+    prm = params.load()
+    if args.timestep is not None:
+        prm = prm.replace({("simulation", "timestep"): args.timestep})
+    try:
+        config = configurations.get(configurations.load_all(prm), args.config)
+    except configurations.ConfigurationError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    article = build_article(prm, config)
+    rig = runner.Rig(article)
+    m = rig.model
+    samples = rig.n_tare + int(round(args.duration * rig.rate_hz))
+    steps = samples * rig.substeps
+    h = m.opt.timestep
+    rows = []
+
+    def row(name: str, wall: float, status: str = "") -> None:
+        rows.append((name, wall, status))
+
+    def best(fn) -> tuple[float, str]:
+        """Shortest of ``repeat`` timings (the least disturbed by other load on the machine)."""
+        out = []
+        for _ in range(max(1, args.repeat)):
+            t = time.perf_counter()
+            status = fn()
+            out.append((time.perf_counter() - t, status))
+        return min(out)
+
+    def bare_one_call() -> str:
+        data = rig.article_data()
+        mujoco.mj_step(m, data, steps)
+        return "ok" if data.time > (steps - 1) * h else "reset"
+
+    def bare_per_sample() -> str:
+        data = rig.article_data()
+        for _ in range(samples):
+            mujoco.mj_step(m, data, rig.substeps)
+        return "ok" if data.time > (steps - 1) * h else "reset"
+
+    volts = signals.excitation("chirp", args.duration, 1.0, input="both")
+    ao = np.zeros((samples, 4))
+    ao[rig.n_tare + rig.delay:, [0, 2]] = volts[:samples - rig.n_tare - rig.delay]
+    force = actuators.DriveChain(rig.units, rig.dt).run(daq.quantize(ao))
+
+    def bare_driven() -> str:
+        data = rig.article_data()
+        for k in range(samples):
+            data.ctrl[rig.coil_ids] = force[k]
+            mujoco.mj_step(m, data, rig.substeps)
+        return "ok" if data.time > (steps - 1) * h else "reset"
+
+    row("bare mj_step (one call)", *best(bare_one_call))
+    row(f"bare mj_step(nstep={rig.substeps}) per sample", *best(bare_per_sample))
+    row("bare, driven by the chirp's coil forces", *best(bare_driven))
+    for name, ctrl, fast in (("open loop (rollout)", None, True), ("open loop (per-sample loop)", None, False),
+                             ("closed loop (10-state controller)", runner.random_stable_controller(10, seed=args.seed), False)):
+        row(name, *best(lambda: rig.run(volts, ctrl, args.duration, seed=args.seed, rollout=fast).status))
+
+    bare = rows[0][1] / steps
+    sim_s = steps * h
+    print(f"ironbird bench: configuration {config.id}, {args.duration:g} s + {rig.n_tare / rig.rate_hz:g} s tare, "
+          f"{steps} physics steps of {h * 1e3:g} ms ({rig.substeps} per 500 Hz sample), nv = {m.nv}")
+    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, mujoco {mujoco.__version__}")
+    print()
+    print(f"| {'run':<40} | {'wall (s)':>8} | {'steps/s':>9} | {'real-time factor':>16} | {'ratio to bare':>13} | status")
+    print(f"|{'-' * 42}|{'-' * 10}|{'-' * 11}|{'-' * 18}|{'-' * 15}|-------")
+    for name, wall, status in rows:
+        print(f"| {name:<40} | {wall:8.3f} | {steps / wall:9.0f} | {sim_s / wall:16.2f} | {wall / steps / bare:13.2f} | {status}")
+    closed = rows[-1][1] / steps / bare
+    print(f"\nclosed loop costs {closed:.2f}x bare stepping (goal <= 1.5x)")
+    # The loop's Python work per sample does not depend on the physics step; its share does.
+    extra = (rows[-1][1] - rows[2][1]) / samples * 1e6
+    print(f"closed-loop work per sample beyond driven stepping: {extra:.0f} us"
+          f" (bare at rest: {rows[0][1] / steps * 1e6:.0f} us per physics step, {rig.substeps} steps per sample)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,386 @@
+"""The rig's 500 Hz DAQ loop, its test signals, and runs recorded to HDF5 and Rerun (issue 3).
+
+Runs on the nominal article as the parameter file builds it. ``IRONBIRD_TEST_TIMESTEP`` (s),
+when set, overrides the physics step: a diagnostic for a model that is not stable at its own
+step (the interlock then aborts every run, and these tests say so).
+"""
+
+import dataclasses
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+
+from rig import accelerometers, actuators, configurations, daq, h5, live, params, runner, signals
+from rig.article import STINGERS
+from rig.build import build_article
+from experiments import run as run_cli
+
+RERUN_CLI = Path(sys.executable).with_name("rerun")
+RATE = daq.SAMPLE_RATE_HZ
+
+
+def _params():
+    prm = params.load()
+    if os.environ.get("IRONBIRD_TEST_TIMESTEP"):
+        prm = prm.replace({("simulation", "timestep"): float(os.environ["IRONBIRD_TEST_TIMESTEP"])})
+    return prm
+
+
+def _timestep_option() -> list[str]:
+    step = os.environ.get("IRONBIRD_TEST_TIMESTEP")
+    return ["--timestep", step] if step else []
+
+
+@pytest.fixture(scope="module")
+def article():
+    prm = _params()
+    return build_article(prm, configurations.load_all(prm)[0])
+
+
+@pytest.fixture(scope="module")
+def rig(article):
+    return runner.Rig(article)
+
+
+@pytest.fixture(scope="module")
+def chirp_run(rig):
+    volts = signals.excitation("chirp", 1.0, 1.0, input="both")
+    return volts, rig.run(volts, seed=3, metadata={"excitation": "chirp"})
+
+
+def _static_gain(g: float, output_unit="V") -> runner.DiscreteController:
+    """u = g (y1, y3): a 0-state controller, aileron_left from accel 1, aileron_right from accel 3."""
+    D = np.zeros((2, 4))
+    D[0, 0] = D[1, 2] = g
+    return runner.DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), D, 1 / RATE, name="gain", output_unit=output_unit)
+
+
+# ------------------------------------------------------------------------------ signals
+
+def test_signal_shapes_and_seeds():
+    for name in signals.EXCITATIONS:
+        x = signals.excitation(name, 1.0, 2.0)
+        assert x.shape == (500, 2), name
+        peak = 2.0 if name != "white-noise" else 2.0 * 5  # white noise: amplitude is the standard deviation
+        assert 0.5 < np.max(np.abs(x)) <= peak + 1e-12, name
+    t = signals.times(1.0)
+    np.testing.assert_allclose(np.diff(t), 1 / RATE)
+    sym = signals.excitation("sym-sine-burst", 2.0)
+    np.testing.assert_allclose(sym[:, 0], np.sin(np.sin(signals.times(2.0)) * signals.times(2.0)))
+    np.testing.assert_array_equal(sym[:, 0], sym[:, 1])
+    asym = signals.excitation("asym-sine-burst", 2.0)
+    t2 = signals.times(2.0)
+    np.testing.assert_allclose(asym[:, 1], np.sin(np.sin(t2) * (t2 + np.pi)))
+    for one, idle in (("1", 1), ("2", 0)):
+        for name in ("chirp", "white-noise", "step", "sine-dwell"):
+            x = signals.excitation(name, 0.5, input=one)
+            assert np.all(x[:, idle] == 0) and np.any(x[:, 1 - idle] != 0), (name, one)
+    a, b = signals.excitation("white-noise", 4.0, seed=7), signals.excitation("white-noise", 4.0, seed=7)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, signals.excitation("white-noise", 4.0, seed=8))
+    assert abs(a.std() - 1.0) < 0.05 and abs(np.corrcoef(a.T)[0, 1]) < 0.1  # N(0, 1), independent inputs
+    step = signals.excitation("step", 1.0, 3.0, start_s=0.2)
+    assert np.all(step[:100] == 0) and np.all(step[100:] == 3.0)
+    dwell = signals.excitation("sine-dwell", 2.0, frequency_hz=10.0)
+    assert np.sum(np.diff(np.sign(dwell[1:, 0])) > 0) in (19, 20)  # 10 Hz for 2 s
+    chirp = signals.excitation("chirp", 10.0, f0_hz=1.0, f1_hz=40.0)
+    half = len(chirp) // 2  # instantaneous frequency 20.5 Hz at mid-run: about 2 rising zero crossings per 0.1 s
+    assert 18 <= np.sum(np.diff(np.sign(chirp[half - 25:half + 25, 0])) > 0) * 10 <= 22
+
+
+def test_signal_refusals():
+    with pytest.raises(ValueError, match=r"unknown excitation 'gust'.*chirp.*sine-dwell"):
+        signals.excitation("gust", 1.0)
+    with pytest.raises(ValueError, match="duration -1.0 s"):
+        signals.excitation("chirp", -1.0)
+    with pytest.raises(ValueError, match="input '3'"):
+        signals.excitation("chirp", 1.0, input="3")
+    with pytest.raises(ValueError, match="drives both"):
+        signals.excitation("sym-sine-burst", 1.0, input="1")
+    with pytest.raises(ValueError, match="takes no option f0_hz"):
+        signals.excitation("step", 1.0, f0_hz=3.0)
+
+
+# ------------------------------------------------------------------------------ runs
+
+def test_article_steps_stably_at_its_physics_step(rig):
+    # Every run below needs this; when it fails, the model (not the loop) is the problem.
+    r = rig.run(np.zeros((250, 2)), seed=0)
+    assert r.ok, (f"the article is not stable at its physics step {rig.model.opt.timestep} s "
+                  f"({rig.substeps} substeps per sample): {r.status}")
+    assert np.abs(r["encoder_m"]).max() < 1e-5 and np.abs(r["accel_in_s2"].mean(axis=0)).max() < 5
+
+
+
+def test_open_loop_chirp_records_every_channel(chirp_run, rig):
+    volts, run = chirp_run
+    assert run.status == "ok" and run.n == 500 and run.metadata["path"] == "rollout"
+    units = {name: ch.unit for name, ch in run.channels.items()}
+    assert units == {"time": "s", "drive_v": "V", "accel_v": "V", "accel_in_s2": "in/s^2", "accel_saturated": "1",
+                     "force_n": "N", "force_v": "V", "encoder_m": "m", "coil_force_n": "N", "control_output": "N"}
+    for name, ch in run.channels.items():
+        assert len(ch.data) == 500 and np.all(np.isfinite(ch.data)), name
+    np.testing.assert_allclose(np.diff(run["time"]), 1 / RATE)
+    assert run.channels["drive_v"].columns == STINGERS
+    # Drive: the chirp on the gust pair, one sample late (the computational delay), 16-bit codes.
+    drive = run["drive_v"]
+    np.testing.assert_array_equal(drive[0], 0)
+    np.testing.assert_allclose(drive[1:, [0, 2]], daq.quantize(volts[:-1]))
+    assert np.all(drive[:, [1, 3]] == 0)
+    # The article moves: accelerations (tared: about zero at the start), force gauges, encoders.
+    assert np.all(np.abs(run["accel_in_s2"][:25].mean(axis=0)) < 10) and run["accel_in_s2"].std(axis=0).min() > 5
+    np.testing.assert_allclose(run["force_v"], run["force_n"] * runner.FORCE_GAUGE_V_PER_N, atol=daq.lsb_v(1.0))
+    assert np.ptp(run["encoder_m"], axis=0).min() > 1e-5
+    assert run.tare["accel_v"].data.shape == (250, 4)  # 0.5 s held still before t = 0
+    np.testing.assert_allclose(run.tare["accel_v"].data.mean(axis=0), 2.5 + 1.0, atol=0.15)  # about +1 g at 1 V/g
+    assert len(run.poses_time) == 50 and run.poses_qpos.shape == (50, rig.model.nq)
+
+
+def test_rollout_and_loop_agree(chirp_run, rig):
+    volts, fast = chirp_run
+    slow = rig.run(volts, seed=3, rollout=False)
+    assert slow.metadata["path"] == "loop" and slow.status == "ok"
+    for name in fast.channels:
+        np.testing.assert_allclose(slow[name], fast[name], atol=1e-6, err_msg=name)
+
+
+def test_hardware_kernels_match_the_hardware_models(rig):
+    rng = np.random.default_rng(0)
+    acc = 9.81 + 15.0 * rng.standard_normal((400, 4))  # beyond +/-1.7 g now and then
+    bank = accelerometers.ADXL203Bank(5)
+    kernel = runner._SensorKernel(bank, 400)
+    fast = np.array([kernel.step(a, j)[0] for j, a in enumerate(acc)])
+    np.testing.assert_allclose(fast, daq.quantize(bank.measure_block(acc)), atol=daq.lsb_v() * 1.01)
+    volts = daq.quantize(np.clip(4.0 * rng.standard_normal((400, 4)), -10, 10))
+    chain = actuators.DriveChain(rig.units, 1 / RATE)
+    drive = runner._DriveKernel(chain)
+    np.testing.assert_allclose([drive.step(v) for v in volts], chain.run(volts), atol=1e-12)
+    forces = 8.0 * rng.standard_normal((400, 2))
+    lookup = runner._LookupKernel(rig.actuator_calibration)
+    ref = rig.actuator_calibration.force_to_volts(np.column_stack([np.zeros(400), forces[:, 0], np.zeros(400), forces[:, 1]]))[:, [1, 3]]
+    np.testing.assert_allclose([lookup(f) for f in forces], ref, atol=1e-12)
+
+
+def test_closed_loop_runs_and_differs_from_open_loop(chirp_run, rig):
+    volts, open_loop = chirp_run
+    closed = rig.run(volts, runner.demo_velocity_feedback(), seed=3)
+    assert closed.status == "ok" and closed.metadata["path"] == "loop" and closed.metadata["controller"] == "demo-velocity-feedback"
+    u = closed["control_output"]
+    assert np.abs(u).max() > 0.05  # N
+    assert np.abs(closed["drive_v"][:, [1, 3]]).max() > 0.1  # the ailerons are driven
+    np.testing.assert_array_equal(closed["drive_v"][:, [0, 2]], open_loop["drive_v"][:, [0, 2]])  # same disturbance
+    assert np.abs(closed["accel_in_s2"] - open_loop["accel_in_s2"]).max() > 5.0
+
+
+def test_delay_of_one_sample(rig):
+    # A static gain from the measurement to the aileron drive (volts): the drive follows y one
+    # sample late by default, at once with no delay, two samples late with two.
+    volts = signals.excitation("step", 0.3, 1.0)
+    g = 0.01  # V per in/s^2
+    for delay in (1, 0, 2):
+        r = runner.Rig(rig.article, delay_samples=delay).run(volts, _static_gain(g), seed=1)
+        y, drive = r["accel_in_s2"], r["drive_v"]
+        np.testing.assert_array_equal(drive[:delay, 1], 0)
+        np.testing.assert_allclose(drive[delay:, 1], daq.quantize(g * y[:len(y) - delay, 0]), atol=1e-12)
+        np.testing.assert_allclose(drive[delay:, 3], daq.quantize(g * y[:len(y) - delay, 2]), atol=1e-12)
+    # The step in the disturbance itself reaches the coils one sample after it is commanded.
+    k0 = int(np.argmax(volts[:, 0] > 0))
+    coil = rig.run(volts, seed=1)["coil_force_n"][:, 0]
+    assert r.n == 150 and np.all(coil[:k0 + 1] == 0) and coil[k0 + 1] > 0.5
+
+
+def test_callable_disturbance_sees_the_measurements(rig):
+    seen = []
+
+    def feedback(k, m):
+        seen.append((k, m.time_s, m.accel_in_s2.copy()))
+        return np.array([0.5, -0.5]) if k >= 10 else np.zeros(2)
+
+    r = rig.run(feedback, duration_s=0.1, seed=2)
+    assert r.status == "ok" and r.n == 50 and [s[0] for s in seen] == list(range(50))
+    np.testing.assert_allclose(np.array([s[2] for s in seen]), r["accel_in_s2"])
+    np.testing.assert_allclose(r["drive_v"][11:, 0], daq.quantize(0.5))
+    np.testing.assert_allclose(r["drive_v"][11:, 2], daq.quantize(-0.5))
+
+
+def test_saturation_aborts_and_keeps_the_data(rig):
+    # A 10 V dwell near the second bending pair shakes the tips beyond +/-1.7 g.
+    volts = signals.excitation("sine-dwell", 1.0, 10.0, frequency_hz=23.5)
+    only_saturation = runner.Rig(rig.article, interlock=runner.Interlock(stroke_hits=10 ** 6))
+    fast, slow = only_saturation.run(volts, seed=1), only_saturation.run(volts, seed=1, rollout=False)
+    for r in (fast, slow):
+        assert r.status.startswith("aborted: accelerometer") and "saturated for 0.050 s" in r.status, r.status
+        assert 10 < r.n < 500 and r["accel_saturated"].sum() >= 25
+        assert all(len(ch.data) == r.n for ch in r.channels.values()) and np.all(np.isfinite(r["accel_in_s2"]))
+    assert fast.status == slow.status and fast.n == slow.n
+
+
+def test_nonfinite_physics_aborts_and_keeps_the_data(rig, article, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo would append its warnings to ./MUJOCO_LOG.TXT
+    # Mid-run corruption (from a disturbance function, which runs every sample): the wing's
+    # bending joints become a thousand times stiffer than the step can integrate.
+    bad = runner.Rig(article)
+    joints = [j for j in range(bad.model.njnt) if bad.model.joint(j).name.endswith("_bending")]
+
+    def corrupt(k, m):
+        if k == 100:
+            bad.model.jnt_stiffness[joints] *= 1e6
+        return np.zeros(2)
+
+    r = bad.run(corrupt, duration_s=1.0, seed=0)
+    assert r.status.startswith("aborted: ") and ("MuJoCo reset" in r.status or "non-finite" in r.status), r.status
+    assert 100 <= r.n < 500 and np.all(np.isfinite(r["accel_in_s2"])) and np.all(np.isfinite(r["force_n"]))
+    # Corrupt from the start, open loop (rollout): aborted during the tare, nothing after it.
+    model = bad.model  # already corrupted
+    r2 = runner.Rig(dataclasses.replace(article, model=model)).run(np.zeros((100, 2)), seed=0)
+    assert r2.status.startswith("aborted: ") and r2.n == 0 and r2.metadata["path"] == "rollout"
+    assert "(MuJoCo: " in r2.status and list(tmp_path.iterdir()) == []  # warnings caught, no log file
+
+
+def test_bad_inputs_refused(rig):
+    with pytest.raises(daq.DriveLimitError, match=r"disturbance signal: drive \+12 V"):
+        rig.run(np.full((10, 2), 12.0))
+    with pytest.raises(runner.RigInputError, match=r"duration -1.0 s"):
+        rig.run(lambda k, m: np.zeros(2), duration_s=-1.0)
+    with pytest.raises(runner.RigInputError, match=r"shape \(10, 3\)"):
+        rig.run(np.zeros((10, 3)))
+    wrong = runner.DiscreteController(np.zeros((1, 1)), np.zeros((1, 3)), np.zeros((2, 1)), np.zeros((2, 3)), 1 / RATE, name="three-in")
+    with pytest.raises(runner.RigInputError, match=r"'three-in' has 3 inputs and 2 outputs; the rig has 4 accelerometers in and 2"):
+        rig.run(np.zeros((10, 2)), wrong)
+    slow = runner.DiscreteController(np.zeros((1, 1)), np.zeros((1, 4)), np.zeros((2, 1)), np.zeros((2, 4)), 0.01, name="slow")
+    with pytest.raises(runner.RigInputError, match=r"sampled every 0.01 s; the rig runs at 500 Hz"):
+        rig.run(np.zeros((10, 2)), slow)
+    with pytest.raises(runner.RigInputError, match="inconsistent state-space sizes"):
+        runner.DiscreteController(np.zeros((2, 2)), np.zeros((1, 4)), np.zeros((2, 2)), np.zeros((2, 4)), 1 / RATE)
+    with pytest.raises(runner.RigInputError, match=r"unknown controller 'pid'.*none, demo-velocity-feedback"):
+        runner.load_controller("pid")
+    with pytest.raises(runner.RigInputError, match="delay of -1 samples"):
+        runner.Rig(rig.article, delay_samples=-1)
+
+
+def test_controller_file_round_trip(tmp_path):
+    c = runner.random_stable_controller(10, seed=4)
+    assert c.spectral_radius() < 1 and (c.n_states, c.n_inputs, c.n_outputs) == (10, 4, 2)
+    path = c.save(tmp_path / "k.npz")
+    back = runner.load_controller(str(path))
+    for m in "ABCD":
+        np.testing.assert_array_equal(getattr(back, m), getattr(c, m))
+    assert back.dt == c.dt and back.name == c.name and back.output_unit == "N"
+    y = np.arange(4.0)
+    np.testing.assert_allclose(back.step(y), c.C @ np.zeros(10) + c.D @ y)
+    np.savez(tmp_path / "bad.npz", A=np.eye(2))
+    with pytest.raises(runner.RigInputError, match="missing arrays B, C, D, dt"):
+        runner.load_controller(str(tmp_path / "bad.npz"))
+
+
+# ------------------------------------------------------------------------------ files
+
+def test_hdf5_round_trip(chirp_run, tmp_path):
+    _, run = chirp_run
+    path = h5.write_run(tmp_path / "run.h5", run, {"seed": 3})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.h5"]
+    with h5py.File(path) as f:
+        assert f.attrs["status"] == "ok" and f.attrs["configuration"] == 0 and f.attrs["excitation"] == "chirp"
+        assert f.attrs["controller"] == "none" and f.attrs["seed"] == 3 and f.attrs["complete"]
+        for name in run.channels:
+            ds = f[f"channels/{name}"]
+            assert ds.attrs["unit"] == run.channels[name].unit and ds.attrs["sample_rate_hz"] == 500.0
+    back = h5.read_run(path)
+    assert back.status == run.status and back.metadata["versions"]["mujoco"] and "numpy" in back.metadata["versions"]
+    assert "rig" in back.metadata["versions"] and back.metadata["seed"] == 3
+    for name, ch in run.channels.items():
+        np.testing.assert_array_equal(back[name], ch.data)
+        assert back.channels[name].unit == ch.unit and back.channels[name].columns == ch.columns
+    np.testing.assert_array_equal(back.tare["accel_v"].data, run.tare["accel_v"].data)
+    np.testing.assert_array_equal(back.poses_qpos, run.poses_qpos)
+
+
+def test_hdf5_interrupted_write_leaves_no_file(chirp_run, tmp_path, monkeypatch):
+    _, run = chirp_run
+    real = h5._write_channels
+    calls = []
+
+    def crash(group, channels, rate):
+        real(group, channels, rate)
+        calls.append(group.name)
+        if len(calls) == 2:  # after the channels and the tare: the file is nearly done
+            raise KeyboardInterrupt("simulated crash")
+
+    monkeypatch.setattr(h5, "_write_channels", crash)
+    with pytest.raises(KeyboardInterrupt):
+        h5.write_run(tmp_path / "run.h5", run)
+    assert list(tmp_path.iterdir()) == []
+    # A file cut short some other way (no ``complete`` mark) is refused by the reader.
+    with h5py.File(tmp_path / "cut.h5", "w") as f:
+        f.attrs["format"] = h5.FORMAT
+    with pytest.raises(ValueError, match="incomplete run file"):
+        h5.read_run(tmp_path / "cut.h5")
+
+
+def _frames(reader: RrdReader, timeline: str) -> dict[str, list]:
+    out: dict[str, list] = {}
+    for chunk in reader.stream():
+        if not chunk.is_static and timeline in chunk.timeline_names:
+            out.setdefault(chunk.entity_path, []).extend(chunk.to_record_batch().column(timeline).to_pylist())
+    return out
+
+
+def test_cli_run_writes_hdf5_and_a_verified_rerun_recording(tmp_path, capsys):
+    argv = ["--config", "0", "--excitation", "asym-sine-burst", "--duration", "0.4", "--seed", "5",
+            "--out", str(tmp_path), "--controller", "demo-velocity-feedback"] + _timestep_option()
+    assert run_cli.main(argv) == 0, capsys.readouterr().err
+    name = "cfg0_asym-sine-burst_inboth_demo-velocity-feedback_seed5"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{name}.h5", f"{name}.rrd"]
+    run = h5.read_run(tmp_path / f"{name}.h5")
+    assert run.status == "ok" and run.n == 200 and run.metadata["controller"] == "demo-velocity-feedback"
+
+    rrd = tmp_path / f"{name}.rrd"
+    verify = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=60)
+    assert verify.returncode == 0, verify.stdout + verify.stderr
+    reader = RrdReader(rrd)
+    assert len(reader.recordings()) == 1 and len(reader.blueprints()) == 1
+    schema = reader.store().schema()
+    assert [c.name for c in schema.index_columns()] == [live.TIMELINE]
+    entities = set(schema.entity_paths())
+    expected = ({f"/rig/sensors/accel/{i}" for i in range(1, 5)} | {f"/rig/sensors/force/{s}" for s in STINGERS}
+                | {f"/rig/drive/{s}" for s in STINGERS} | {f"/rig/sensors/encoder/{s}" for s in STINGERS}
+                | {f"/rig/forces/{s}" for s in STINGERS}
+                | {"/rig/bodies/wing_left_1", "/rig/visual_geometries/wing_left_1/wing_left_1", "/rig/accelerometers", "/rig/log"})
+    assert expected <= entities, expected - entities
+    frames = _frames(reader, live.TIMELINE)
+    assert len(frames["/rig/sensors/accel/1"]) == 200 and len(frames["/rig/drive/aileron_left"]) == 200
+    assert len(set(frames["/rig/bodies/wing_left_10"])) == 20 and len(frames["/rig/forces/gust_left"]) == 20  # 50 Hz
+
+
+def test_cli_refuses_bad_input_before_running(tmp_path, capsys):
+    base = ["--config", "0", "--duration", "0.2", "--seed", "0", "--out", str(tmp_path), "--rerun", "off"]
+    cases = [
+        (["--excitation", "gust"], "unknown excitation 'gust'"),
+        (["--excitation", "chirp", "--controller", "pid"], "unknown controller 'pid'"),
+        (["--excitation", "step", "--amplitude", "12"], "outside the DAQ's +/-10 V"),
+        (["--excitation", "chirp", "--duration", "-1"], "duration -1.0 s"),
+        (["--excitation", "chirp", "--controller", str(tmp_path / "missing.npz")], "controller file not found"),
+    ]
+    for extra, message in cases:
+        assert run_cli.main(base + extra) == 2, extra
+        assert message in capsys.readouterr().err, extra
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_rerun_shows_the_sandbags(tmp_path):
+    prm = _params()
+    loaded = build_article(prm, configurations.load_all(prm)[1])
+    rig1 = runner.Rig(loaded, tare_s=0.0)
+    run = rig1.run(np.zeros((5, 2)), seed=0)
+    path = live.record_run(loaded, run, tmp_path / "bags.rrd")
+    bags = [loaded.model.geom(g) for g in range(loaded.model.ngeom) if loaded.model.geom(g).name.startswith("sandbag_")]
+    assert bags
+    entities = set(RrdReader(path).store().schema().entity_paths())
+    for g in bags:
+        assert f"/rig/visual_geometries/{loaded.model.body(g.bodyid[0]).name}/{g.name}" in entities
