@@ -193,8 +193,12 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
         for i in range(layout.fuselage_segments):
             name = f"fuselage_{part}_{i + 1}"
             body = parent.add_body(name=name, pos=pos)
-            _elastic_joints(body, name, {"bending": (0, 1, 0), "torsion": (1, 0, 0)},
-                            {"bending": EI_f / ell, "torsion": GJ_f / ell}, w["joint_damping_ratio"])
+            # The half-fuselage's torsion compliance is lumped in its first joint: its roll
+            # inertia sits in the end ballast, and distributed torsion hinges between light box
+            # segments would ring at kHz, beyond what the explicit 0.5 ms step can integrate.
+            axes = {"bending": (0, 1, 0), "torsion": (1, 0, 0)} if i == 0 else {"bending": (0, 1, 0)}
+            root = 2.0 if i == 0 else 1.0  # Hencky chain: the clamped end's spring is 2 EI / l
+            _elastic_joints(body, name, axes, {"bending": root * EI_f / ell, "torsion": GJ_f / length}, w["joint_damping_ratio"])
             _mesh_geom(spec, body, name, geometry.box_tube(ell, bw, bh, tw, sx), assets, rho)
             parent, pos = body, [sx * ell, 0, 0]
         if end == "nose" and f["nose_ballast"] > 0:
@@ -222,8 +226,12 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
             EI, GJ = wing_section_stiffness(E_plate, mat["youngs_modulus"], G, c0, t0, w["edge_flange"])
             name = wing_body(side, i)
             body = parent.add_body(name=name, pos=pos)
+            # Hencky bar chain: hinges at the segment ends carry E I / l and G J / l; the first
+            # bar's rotation is the slope at its middle, so the root hinge carries twice that
+            # (2 E I / l), which makes the chain converge as 1/N^2 instead of 1/N.
+            root = 2.0 if i == 0 else 1.0
             _elastic_joints(body, name, {"bending": (1, 0, 0), "torsion": (0, 1, 0)},
-                            {"bending": EI / ell, "torsion": GJ / ell}, w["joint_damping_ratio"])
+                            {"bending": root * EI / ell, "torsion": root * GJ / ell}, w["joint_damping_ratio"])
             _mesh_geom(spec, body, name, geometry.tapered_plate(ell, c0, c1, t0, t1, sy), assets, rho)
             if w["edge_flange"] > 0:
                 for edge, ex in (("le", 1.0), ("te", -1.0)):

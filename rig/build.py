@@ -84,6 +84,22 @@ def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.M
     return np.array(out)
 
 
+class StepStabilityError(ValueError):
+    """The physics step is too long for the model's stiffest mode (explicit stiffness)."""
+
+
+STABLE_WH = 1.8  # implicitfast treats stiffness explicitly: stable while w_max h < 2
+
+
+def check_step_stability(modes: modal.Modes, timestep: float) -> None:
+    w_max = 2 * np.pi * float(modes.frequencies_hz[-1])
+    if w_max * timestep > STABLE_WH:
+        raise StepStabilityError(
+            f"physics step {timestep:g} s is too long for the model's stiffest mode at "
+            f"{w_max / (2 * np.pi):.0f} Hz (w h = {w_max * timestep:.2f} > {STABLE_WH}): "
+            f"shorten [simulation] timestep or coarsen the discretisation")
+
+
 def build_article(params: Parameters, config: Configuration, wing_segments: int | None = None,
                   damping: bool = True, source: str = "<memory>") -> ArticleModel:
     """The article in ``config``, settled, aligned and damped, ready to simulate."""
@@ -106,8 +122,9 @@ def build_article(params: Parameters, config: Configuration, wing_segments: int 
         if np.max(np.abs(q[arm])) < 1e-7:
             break
 
+    modes = modal.normal_modes(model, q)
+    check_step_stability(modes, model.opt.timestep)
     if damping:
-        modes = modal.normal_modes(model, q)
         add_modal_dampers(spec, model, modes, damping_ratios())
         model = spec.compile()
     key = spec.add_key(name="equilibrium", qpos=list(q))

@@ -35,15 +35,15 @@ STRUCTURE_FREE = (
     ("fuselage", "width", 0.04, 0.16),
     ("fuselage", "height", 0.02, 0.14),
     ("fuselage", "wall_thickness", 0.0010, 0.0040),
-    ("fuselage", "centre_width", 0.30, 0.80),
+    ("fuselage", "centre_width", 0.30, 1.10),
     ("fuselage", "forward_length", 0.35, 0.90),
     ("fuselage", "aft_length", 0.50, 1.10),
     ("fuselage", "forward_bending_stiffness_factor", 0.3, 1.0),
     ("fuselage", "aft_bending_stiffness_factor", 0.3, 1.0),
     ("fuselage", "torsion_stiffness_factor", 0.3, 1.0),
     ("fuselage", "nose_ballast", 0.0, 8.0),
-    ("fuselage", "centre_ballast", 0.0, 20.0),
-    ("fuselage", "centre_ballast_offset", 0.03, 0.37),
+    ("fuselage", "centre_ballast", 0.0, 30.0),
+    ("fuselage", "centre_ballast_offset", 0.03, 0.52),
     ("fuselage", "nose_ballast_offset", 0.02, 0.25),
     ("tail", "ballast", 0.0, 8.0),
     ("tail", "ballast_offset", 0.02, 0.27),
@@ -85,6 +85,13 @@ def _fit_residual(params: Parameters, config: Configuration, target: np.ndarray)
     return np.append(f / target - 1.0, 0.5 * penalty)
 
 
+@dataclass
+class FitResult:
+    frequencies_hz: np.ndarray
+    errors_pct: np.ndarray
+    evaluations: int
+
+
 def _residual(fn, size: int):
     """Wrap a residual so trial points the model cannot take (unclassifiable, off-wing) score badly."""
     def wrapped(x):
@@ -95,28 +102,54 @@ def _residual(fn, size: int):
     return wrapped
 
 
-def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 0, x0: np.ndarray | None = None) -> tuple[Parameters, FitResult]:
+def _structure_params(u: np.ndarray, params: Parameters) -> Parameters:
+    """Unit variables in [1, 2] (relative finite-difference steps never vanish) -> parameters."""
+    lo = np.array([b[2] for b in STRUCTURE_FREE])
+    hi = np.array([b[3] for b in STRUCTURE_FREE])
+    x = lo + (hi - lo) * (np.asarray(u) - 1.0)
+    values = {(s, k): v for (s, k, _, _), v in zip(STRUCTURE_FREE, x)}
+    box = values[("fuselage", "centre_width")]
+    values[("fuselage", "centre_ballast_offset")] = min(values[("fuselage", "centre_ballast_offset")], box / 2 - 0.03)
+    values[("wing", "tip_chord")] = min(values[("wing", "tip_chord")], values[("wing", "root_chord")])
+    return params.replace(values)
+
+
+def _structure_cost(u: np.ndarray, params: Parameters, target: np.ndarray) -> float:
+    try:
+        r = _fit_residual(_structure_params(u, params), Configuration(0, "nominal"), target)
+    except (modal.ClassificationError, linear.EquilibriumError, ParameterError, ConfigurationError, ValueError):
+        return 10.0
+    return float(r @ r)
+
+
+def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 0, x0: np.ndarray | None = None,
+                        global_iterations: int = 0, workers: int = 1, seed: int = 0) -> tuple[Parameters, FitResult]:
+    """Fit STRUCTURE_FREE to the nominal Table A column.
+
+    With ``global_iterations`` > 0 a seeded differential evolution (scipy, ``workers``
+    processes) searches the whole box first: the residual has walls where a trial model's
+    modes change order or type, which stall a gradient method started far away. A bounded
+    least-squares run then polishes the best point.
+    """
     target = measured_frequencies_hz(0)
     lo = np.array([b[2] for b in STRUCTURE_FREE])
     hi = np.array([b[3] for b in STRUCTURE_FREE])
     x0 = np.clip([params[s][k] for s, k, _, _ in STRUCTURE_FREE] if x0 is None else x0, lo, hi)
+    u0 = 1.0 + (x0 - lo) / (hi - lo)
     nominal = Configuration(0, "nominal")
-
-    # Unit variables live in [1, 2] so relative finite-difference steps never vanish.
-    def to_params(u):
-        x = lo + (hi - lo) * (np.asarray(u) - 1.0)
-        values = {(s, k): v for (s, k, _, _), v in zip(STRUCTURE_FREE, x)}
-        box = values[("fuselage", "centre_width")]
-        values[("fuselage", "centre_ballast_offset")] = min(values[("fuselage", "centre_ballast_offset")], box / 2 - 0.03)
-        values[("wing", "tip_chord")] = min(values[("wing", "tip_chord")], values[("wing", "root_chord")])
-        return params.replace(values)
-
-    fn = _residual(lambda u: _fit_residual(to_params(u), nominal, target), len(target) + 1)
-    res = scipy.optimize.least_squares(fn, 1.0 + (x0 - lo) / (hi - lo), bounds=(1, 2), diff_step=3e-3,
+    nfev = 0
+    if global_iterations > 0:
+        de = scipy.optimize.differential_evolution(
+            _structure_cost, [(1.0, 2.0)] * len(u0), args=(params, target), x0=u0, seed=seed,
+            maxiter=global_iterations, popsize=8, tol=1e-8, polish=False, workers=workers,
+            updating="deferred" if workers != 1 else "immediate", disp=bool(verbose))
+        u0, nfev = de.x, de.nfev
+    fn = _residual(lambda u: _fit_residual(_structure_params(u, params), nominal, target), len(target) + 1)
+    res = scipy.optimize.least_squares(fn, u0, bounds=(1, 2), diff_step=3e-3,
                                        xtol=1e-12, ftol=1e-12, max_nfev=max_nfev, verbose=verbose)
-    fitted = to_params(res.x)
+    fitted = _structure_params(res.x, params)
     f = table_frequencies(fitted, nominal)
-    return fitted, FitResult(f, 100 * (f / target - 1), res.nfev)
+    return fitted, FitResult(f, 100 * (f / target - 1), nfev + res.nfev)
 
 
 def _bags_from(u: np.ndarray, params: Parameters, wings: tuple[str, ...]) -> tuple[Sandbag, ...]:

@@ -47,3 +47,10 @@ def test_rigid_body_modes_below_1p5_hz(nominal):
     rigid = modes.frequencies_hz[:6]
     assert np.all(rigid < 1.5), rigid
     assert modes.frequencies_hz[6] > 3.0  # the first elastic mode is well clear
+
+
+def test_too_long_a_step_is_refused_before_simulating(prm, configs):
+    from rig.build import StepStabilityError, build_article
+
+    with pytest.raises(StepStabilityError, match=r"physics step 0.001 s is too long"):
+        build_article(prm.replace({("simulation", "timestep"): 0.001}), configs[0])
