@@ -18,7 +18,7 @@ import scipy.optimize
 
 from rig import linear, modal
 from rig.article import build_spec
-from rig.build import _set_rest_lengths
+from rig.build import _set_rest_lengths, check_step_stability
 from rig.configurations import Configuration, ConfigurationError, Sandbag, chord_at, validate
 from rig.params import ParameterError, Parameters
 from rig.reference import MODE_NAMES, measured_frequencies_hz
@@ -54,16 +54,24 @@ BAG_MASS = (0.45, 2.5)  # kg, 1 to 5.5 lb
 VISIBLE_LIMIT_HZ = 32.0  # no other wing mode may show at the tips below this (the 2-29 Hz table band)
 
 
-def _survey(params: Parameters, config: Configuration, wing_segments: int | None = None) -> modal.Modes:
+def _survey(params: Parameters, config: Configuration, wing_segments: int | None = None, stepped: bool = True) -> modal.Modes:
     spec, _, _ = build_spec(params, config, wing_segments)
     _set_rest_lengths(spec, params)
     model = spec.compile()
-    return modal.normal_modes(model, linear.equilibrium(model, np.zeros(model.nq)))
+    modes = modal.normal_modes(model, linear.equilibrium(model, np.zeros(model.nq)))
+    if stepped:  # a trial the rig could not step is no fit (a convergence study need not step)
+        check_step_stability(modes, model.opt.timestep)
+    return modes
 
 
-def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None) -> np.ndarray:
-    """The six table-mode frequencies (Hz) of the undamped, settled article (no re-alignment)."""
-    modes = _survey(params, config, wing_segments)
+def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None,
+                      stepped: bool = True) -> np.ndarray:
+    """The six table-mode frequencies (Hz) of the undamped, settled article (no re-alignment).
+
+    ``stepped=False`` skips the step-stability check (a finer discretisation studied only for
+    convergence, never simulated).
+    """
+    modes = _survey(params, config, wing_segments, stepped)
     return np.array([modes.frequencies_hz[modes.table[n]] for n in MODE_NAMES])
 
 

@@ -113,7 +113,7 @@ def classify(described: list[ModeShape]) -> dict[str, int]:
     }
     found: dict[str, int] = {}
     for i, m in enumerate(described):
-        if m.wing_energy_fraction < 0.3:
+        if m.wing_energy_fraction < 0.5:  # a wing mode: most of its strain energy in the wings
             continue
         for name, (kind, sym, nodes) in wanted.items():
             if name in found or m.kind != kind or (m.symmetry > 0) != sym:

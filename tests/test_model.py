@@ -13,8 +13,9 @@ def test_committed_mjcf_loads_and_matches_the_builder(nominal):
     model = mujoco.MjModel.from_xml_path(str(MODEL_DIR / "scene.xml"))
     assert model.nbody == nominal.model.nbody and model.njnt == nominal.model.njnt
     assert model.ntendon == nominal.model.ntendon and model.nsensor == nominal.model.nsensor
-    # Same masses: the committed copy is the calibrated nominal article.
-    np.testing.assert_allclose(model.body_mass, nominal.model.body_mass, rtol=1e-6)
+    # Same masses: the committed copy is the calibrated nominal article (STL stores float32
+    # vertices, so mesh masses agree to about 1e-6).
+    np.testing.assert_allclose(model.body_mass, nominal.model.body_mass, rtol=1e-5)
     assert model.nkey == 1 and model.key("equilibrium").qpos.shape == (model.nq,)
 
 

@@ -69,7 +69,7 @@ def test_wing_discretisation_converged(prm, configs):
     """Doubling the wing segments changes each of the six elastic frequencies by under 1%."""
     n = int(prm["wing"]["segments"])
     base = calibration.table_frequencies(prm, configs[0], n)
-    fine = calibration.table_frequencies(prm, configs[0], 2 * n)
+    fine = calibration.table_frequencies(prm, configs[0], 2 * n, stepped=False)
     change = 100 * np.abs(fine / base - 1)
     assert np.all(change < 1.0), change
 
