@@ -1,0 +1,1 @@
+"""The virtual Iron Bird rig: model, hardware, experiments, analysis and reports."""
