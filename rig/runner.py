@@ -373,8 +373,10 @@ class Rig:
         self.qpos_slice = slice(1, 1 + m.nq)  # FULLPHYSICS: time, qpos, qvel, ...
 
     # -- checks before running
-    def check_inputs(self, disturbance: Disturbance, controller, duration_s: float | None) -> tuple[np.ndarray | None, int]:
-        """Validate and return (disturbance array or None, experiment samples)."""
+    def check_inputs(self, disturbance: Disturbance, controller, duration_s: float | None,
+                     control_volts=None) -> tuple[np.ndarray | None, int]:
+        """Validate and return (disturbance array or None, experiment samples); ``control_volts``
+        (optional open-loop aileron volts) is checked against the controller and the length."""
         if callable(disturbance):
             if duration_s is None:
                 raise RigInputError("a disturbance function needs a duration")
@@ -391,20 +393,33 @@ class Rig:
             raise RigInputError(f"disturbance signal has {len(volts)} samples, the duration needs {n}")
         if controller is not None:
             check_controller(controller, self.rate_hz)
+        if control_volts is not None:
+            if controller is not None:
+                raise RigInputError("control volts and a controller both drive the aileron pair: give one of them")
+            cv = np.asarray(control_volts, dtype=float)
+            if cv.ndim != 2 or cv.shape[1] != 2:
+                raise RigInputError(f"control volts of shape {cv.shape}: expected (n, 2) for the aileron pair")
+            daq.check_drive(cv, "control signal")
+            if len(cv) < n:
+                raise RigInputError(f"control signal has {len(cv)} samples, the duration needs {n}")
         return (None if volts is None else volts[:n]), n
 
     # -- the run
     def run(self, disturbance: Disturbance, controller=None, duration_s: float | None = None, *, seed: int = 0,
-            metadata: dict | None = None, rollout: bool | None = None, progress=None) -> Run:
+            metadata: dict | None = None, rollout: bool | None = None, progress=None,
+            control_volts: np.ndarray | None = None) -> Run:
         """Run one experiment: tare, then ``duration_s`` (default: the signal's length).
 
         ``disturbance``: volts (n, 2) for the gust pair, or f(k, Measurement) -> volts (2,)
         evaluated every sample. ``controller``: None (open loop) or a Controller (4 in, 2 out).
         ``rollout``: None picks the batched open-loop path when possible; False forces the
-        per-sample loop. Returns the Run; an interlock trip ends it early with status
-        ``aborted: <reason>`` and everything recorded until then.
+        per-sample loop. ``control_volts`` (n, 2): an optional precomputed open-loop signal for
+        the aileron pair (aileron_left, aileron_right) in volts, in place of a controller (the
+        two exclude each other), delayed and held like the disturbance. Returns the Run; an
+        interlock trip ends it early with status ``aborted: <reason>`` and everything recorded
+        until then.
         """
-        volts, n = self.check_inputs(disturbance, controller, duration_s)
+        volts, n = self.check_inputs(disturbance, controller, duration_s, control_volts)
         fast = volts is not None and controller is None if rollout is None else bool(rollout)
         if fast and (volts is None or controller is not None):
             raise RigInputError("the rollout path needs a precomputed disturbance and no controller")
@@ -423,7 +438,8 @@ class Rig:
         status = "ok"
         with _mujoco_warnings() as warnings:
             try:
-                runner(data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress)
+                cvolts = None if control_volts is None else np.asarray(control_volts, dtype=float)[:n]
+                runner(data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress, cvolts)
             except _Abort as exc:
                 status = f"aborted: {exc}" + (f" (MuJoCo: {warnings[0]})" if warnings else "")
         md = {
@@ -437,6 +453,7 @@ class Rig:
             "interlock_saturation_s": self.interlock.saturation_s, "interlock_saturation_window_s": self.interlock.saturation_window_s,
             "interlock_stroke_hits": self.interlock.stroke_hits,
             "stroke_hits": rec.hits.tolist(),
+            "control_signal": "open-loop volts" if control_volts is not None else "none",
         }
         md.update(metadata or {})
         md["status"] = status
@@ -449,7 +466,8 @@ class Rig:
         return data
 
     # ---- the per-sample loop (closed loop, callable disturbances)
-    def _run_loop(self, data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress) -> None:
+    def _run_loop(self, data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress,
+                  cvolts=None) -> None:
         m, sd, ctrl = self.model, data.sensordata, data.ctrl
         nstep, n_tare, dly, total = self.substeps, self.n_tare, self.delay, self.n_tare + n
         ai, fi, ei, coil = self.accel_idx, self.force_idx, self.encoder_idx, self.coil_ids
@@ -489,6 +507,8 @@ class Rig:
                     u = step(y)
                     rec.control[k] = u
                     out[1], out[3] = lookup(u) if lookup is not None else u
+                elif cvolts is not None:
+                    out[1], out[3] = cvolts[k]
                 else:
                     out[1] = out[3] = 0.0
             ring[j % (dly + 1)] = out
@@ -507,12 +527,15 @@ class Rig:
                 progress(j, total)
 
     # ---- open loop with the physics rolled out in C
-    def _run_rollout(self, data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress) -> None:
+    def _run_rollout(self, data, rec, bank, static_cal, chain, volts, disturbance, controller, n, progress,
+                     cvolts=None) -> None:
         m, nstep, n_tare, dly = self.model, self.substeps, self.n_tare, self.delay
         total = n_tare + n
         # Drive: zeros during the tare, then the disturbance delayed by the computational delay.
         wanted = np.zeros((total + dly, 4))
         wanted[n_tare + dly:n_tare + dly + n, list(DISTURBANCE_AO)] = volts
+        if cvolts is not None:
+            wanted[n_tare + dly:n_tare + dly + n, list(CONTROL_AO)] = cvolts
         ao = daq.quantize(wanted[:total])
         force = chain.run(ao) if total else np.zeros((0, 4))  # the same as per-sample chain.step
         ctrl = np.zeros((total * nstep, m.nu))
