@@ -12,6 +12,7 @@ COMMANDS = {
     "calibrate-actuators": ("experiments.calibrate_actuators", "virtual test stand: voltage-to-force calibration of the four stingers"),
     "run": ("experiments.run", "one experiment on the rig (500 Hz DAQ loop), recorded to HDF5 and Rerun"),
     "bench": ("experiments.bench", "benchmark: bare stepping vs open- and closed-loop experiments"),
+    "identify": ("experiments.identify", "modal identification from chirp tests on the rig, scored against the survey"),
 }
 
 

@@ -1,0 +1,290 @@
+"""Modal identification from simulated rig tests (issue 4): ``ironbird identify``.
+
+Three layers:
+- the algorithm on synthetic records from a known modal model (seconds): symmetric and
+  antisymmetric halves resolve a torsion pair 0.2 % apart; an asymmetric article is fitted with
+  all four references; bad input is refused with a clear message;
+- the rig campaign on configurations 0 and 4 (the full test setting, about 2 minutes on two
+  cores): outputs, the test levels, the golden table (rig/data/identified_golden.csv, within
+  0.5 %) and the accuracy against the as-stepped survey (1 % / 15 % / MAC 0.9);
+- ``-m slow``: the same on all seven configurations (42 values, about 7 minutes).
+
+Accuracy values that the committed golden run misses are listed in KNOWN_MISSES and run as strict
+expected failures, each with its figure: the check itself is the issue's (1 % in frequency, 15 %
+in damping, MAC 0.9), and the day a value meets it the suite says so (XPASS fails) and the entry
+must go. Regenerate the golden table (then review KNOWN_MISSES) with
+
+    ironbird identify --config all --out results/identify --write-golden
+"""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+import scipy.io
+from scipy.signal import cont2discrete, lfilter
+
+from experiments import identify as ident
+from rig.identification import mac
+from rig.reference import MODE_NAMES
+
+FS = ident.FS
+DEFAULT_CONFIGS = (0, 4)
+F_TOL, Z_TOL, MAC_MIN, GOLDEN_TOL = 0.01, 0.15, 0.9, 0.005
+
+
+# ----------------------------------------------------------------------------- synthetic records
+def _participation(phi, node_line_2nd=False):
+    """Input participation [gust_left, aileron_left, gust_right, aileron_right] of a shape [left LE,
+    left TE, right LE, right TE]: gusts near the elastic axis, ailerons at the trailing edge."""
+    le, te = phi[[0, 2]], phi[[1, 3]]
+    gust, ail = 0.75 * le + 0.25 * te, 0.2 * le + 0.8 * te
+    if node_line_2nd:
+        ail = 0.2 * ail
+    return np.array([gust[0], ail[0], gust[1], ail[1]])
+
+
+SYMMETRIC = {  # configuration 0 of the model: the first torsion pair 0.2 % apart
+    "f": [5.09, 7.36, 12.434, 12.410, 24.49, 28.36, 31.96, 31.98],
+    "z": [0.12, 0.12, 0.08, 0.08, 0.02, 0.02, 0.007, 0.007],
+    "phi": [[1.00, 0.95, 1.00, 0.95], [1.00, 0.96, -1.00, -0.96], [1.00, -0.94, 1.00, -0.94], [1.00, -0.93, -1.00, 0.93],
+            [1.00, 0.94, 1.00, 0.94], [1.00, 0.83, -1.00, -0.83], [1.00, -1.00, 1.00, -1.00], [1.00, -1.00, -1.00, 1.00]],
+}
+ASYMMETRIC = {  # sandbags on one side: the first torsion modes localised on one wing each, 3 % apart
+    "f": [4.61, 7.20, 10.16, 10.50, 21.16, 23.58, 30.78, 30.81],
+    "z": [0.12, 0.12, 0.08, 0.08, 0.02, 0.02, 0.007, 0.007],
+    "phi": [[0.99, 0.94, 1.00, 0.93], [0.98, 1.00, -0.85, -0.77], [-0.56, 1.00, -0.12, 0.10], [0.10, -0.12, -0.48, 1.00],
+            [1.00, 0.12, 0.72, 0.21], [-0.70, 0.00, 1.00, 0.16], [1.00, -1.00, 0.90, -0.90], [1.00, -1.00, -0.90, 0.90]],
+}
+
+
+def _records(model, seed=0, repeats=ident.REPEATS, unit_gain=(1.0, 0.97, 1.03, 1.02), noise_in_s2=10.0):
+    """The four chirp tests on a linear modal model: drive volts as the rig's chirp, accelerations
+    in in/s^2 (ZOH-discretised modes, about 40-60 in/s^2 per V at resonance), white noise."""
+    f, z, phi = (np.asarray(model[k], dtype=float) for k in ("f", "z", "phi"))
+    L = np.array([_participation(p, k in (4, 5)) for k, p in enumerate(phi)])
+    gain = np.where(np.arange(f.size) < 2, 40.0, 60.0)
+    rng = np.random.default_rng(seed)
+    out = {}
+    for k, name in enumerate(ident.INPUTS):
+        v = ident.chirp_volts(name.split("_")[0], repeats)
+        u = np.zeros((v.size, 4))
+        u[:, k] = v
+        y = np.zeros((v.size, 4))
+        for m in range(f.size):
+            wn = 2 * np.pi * f[m]
+            b, a, _ = cont2discrete(([2 * z[m] * wn, 0, 0], [1, 2 * z[m] * wn, wn ** 2]), 1 / FS, method="zoh")
+            y += np.outer(lfilter(np.ravel(b), a, u @ (L[m] * gain[m] * np.asarray(unit_gain))), phi[m])
+        y += noise_in_s2 * rng.standard_normal(y.shape)
+        md = {"driven_input": k, "period_samples": ident.PERIOD_SAMPLES, "settle_periods": ident.SETTLE_PERIODS}
+        out[name] = ident.RigRecord(0, name, u, y, FS, "ok", md)
+    return out
+
+
+@pytest.fixture(scope="module")
+def symmetric_records():
+    return _records(SYMMETRIC)
+
+
+@pytest.mark.parametrize("model, references", [(SYMMETRIC, "halves"), (ASYMMETRIC, "full")], ids=["symmetric", "asymmetric"])
+def test_synthetic_article_identified(model, references):
+    records = _records(model, seed=1)
+    result = ident.identify(records, config=0)
+    assert result.references == references, result.asymmetry
+    for k, name in enumerate(MODE_NAMES):
+        m = result.table.get(name)
+        assert m is not None, f"{name} not identified: {[(x.f_hz, x.name) for x in result.modes]}"
+        assert abs(m.f_hz / model["f"][k] - 1) <= F_TOL, (name, m.f_hz)
+        assert abs(m.zeta / model["z"][k] - 1) <= Z_TOL, (name, m.zeta)
+        assert mac(m.shape, model["phi"][k]) >= MAC_MIN, (name, mac(m.shape, model["phi"][k]))
+
+
+def test_halves_separate_a_pair_no_single_fit_can(symmetric_records):
+    # the torsion pair 0.2 % apart: with all four references at once its shapes come out mixed
+    halves = ident.identify(symmetric_records, config=0, references="halves")
+    full = ident.identify(symmetric_records, config=0, references="full")
+    phi = np.asarray(SYMMETRIC["phi"])
+    for name, k in (("torsion_1_sym", 2), ("torsion_1_asym", 3)):
+        assert mac(halves.table[name].shape, phi[k]) > 0.99
+    mixed = [max(mac(m.shape, phi[2]), mac(m.shape, phi[3])) for m in full.modes if 12.2 < m.f_hz < 12.7]
+    assert len(mixed) < 2 or min(mixed) < 0.9, mixed
+
+
+def test_bad_input_is_refused(symmetric_records):
+    recs = dict(symmetric_records)
+    del recs["aileron_right"]
+    with pytest.raises(ident.RecordError, match="no chirp test of input.s. aileron_right"):
+        ident.identify(recs, config=3)
+    short = dict(symmetric_records)
+    r = short["gust_left"]
+    short["gust_left"] = ident.RigRecord(0, r.test, r.drive_v[:6000], r.accel[:6000], FS, "ok", r.metadata)
+    with pytest.raises(ident.RecordError, match="gust_left: record of 6000 samples .* too short"):
+        ident.identify(short, config=0)
+    aborted = dict(symmetric_records)
+    aborted["gust_right"] = ident.RigRecord(0, "gust_right", r.drive_v, r.accel, FS, "aborted: accelerometer 3 saturated", r.metadata)
+    with pytest.raises(ident.RecordError, match="gust_right: the run did not complete .aborted: accelerometer 3"):
+        ident.identify(aborted, config=0)
+    with pytest.raises(ValueError, match="model order 4 is too small for 6 modes.*p >= 6"):
+        ident.identify(symmetric_records, config=0, orders=range(4, 30), references="halves")
+    with pytest.raises(ValueError, match="fit band 2-300 Hz reaches outside the FRF's lines"):
+        ident.identify(symmetric_records, config=0, band_hz=(2, 300))
+
+
+def test_cli_refuses_bad_input(tmp_path, capsys):
+    assert ident.main(["--config", "0", "--out", str(tmp_path), "--orders", "3-20"]) == 2
+    assert "model order 3 is too small for 6 modes" in capsys.readouterr().err
+    assert ident.main(["--config", "0", "--out", str(tmp_path), "--quick", "--write-golden"]) == 2
+    assert "--write-golden needs the full setting" in capsys.readouterr().err
+    assert ident.main(["--config", "5", "--out", str(tmp_path / "o"), "--from-records", str(tmp_path)]) == 2
+    assert "configuration 5 has no test records in" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        ident.main(["--config", "7", "--out", str(tmp_path)])
+    assert "unknown configuration 7" in capsys.readouterr().err
+
+
+def test_uncertainty_coefficients_thesis_normalisation():
+    moments = {0: 0.0, 1: 2.0, 2: 4.0, 3: 3.0}
+    f0, U = np.linspace(5, 30, 6), np.linspace(-0.05, -0.3, 6)
+    freqs = {c: f0 * (1 + U * t / 4.0) for c, t in moments.items()}  # omega = omega_0 (1 + U tau / tau_max)
+    co = ident.uncertainty_coefficients(moments, freqs)
+    np.testing.assert_allclose([c["U"] for c in co], U, rtol=1e-9)
+    np.testing.assert_allclose([c["a_rad_s"] for c in co], 2 * np.pi * f0, rtol=1e-9)
+    with pytest.raises(ValueError, match="needs the mode in at least 3 configurations"):
+        ident.uncertainty_coefficients({0: 0.0, 1: 2.0}, {0: f0, 1: f0})
+
+
+def test_chirp_design():
+    v = ident.chirp_volts("gust", 2)
+    assert v.shape == (2 * ident.PERIOD_SAMPLES,)
+    np.testing.assert_array_equal(v[:ident.PERIOD_SAMPLES], v[ident.PERIOD_SAMPLES:])  # periodic
+    f1 = ident.chirp_period_end_hz()
+    assert abs(f1 - 40.0) < 0.05 and abs((ident.CHIRP_F0_HZ + f1) / 2 * ident.PERIOD_SAMPLES / FS % 1) < 1e-9  # whole cycles
+    t = np.arange(ident.PERIOD_SAMPLES) / FS
+    f_inst = ident.CHIRP_F0_HZ + (f1 - ident.CHIRP_F0_HZ) * t / (ident.PERIOD_SAMPLES / FS)
+    for kind, (lo, hi) in ident.AMPLITUDE_V.items():
+        w = np.abs(ident.chirp_volts(kind, 1))
+        assert lo * 0.99 < w[f_inst < ident.TAPER_HZ[0]].max() <= lo and w[f_inst > ident.TAPER_HZ[1]].max() <= hi
+    assert [n for n, _ in ident.plan(3)] == list(ident.INPUTS + ident.STEP_TESTS)
+
+
+# ----------------------------------------------------------------------------- the rig campaign
+KNOWN_MISSES: dict[tuple[int, str, str], str] = {}  # (config, name, "frequency" | "damping" | "mac") -> reason
+
+
+def _golden():
+    return ident.read_golden()
+
+
+def _rows(result):
+    return {(r[0], r[2]): r for r in result["rows"]}
+
+
+def _check(rows, config, name, what):
+    _, _, _, f, z, ft, zt, m = rows[(config, name)]
+    assert np.isfinite(f), f"configuration {config} {name}: not identified"
+    if what == "frequency":
+        assert abs(f / ft - 1) <= F_TOL, f"{f:.4f} Hz vs true {ft:.4f} Hz ({100 * (f / ft - 1):+.2f} %)"
+    elif what == "damping":
+        assert abs(z / zt - 1) <= Z_TOL, f"{z:.4f} vs true {zt:.4f} ({100 * (z / zt - 1):+.1f} %)"
+    else:
+        assert m >= MAC_MIN, f"MAC {m:.3f}"
+
+
+def _cases(configs):
+    out = []
+    for c in configs:
+        for name in MODE_NAMES:
+            for what in ("frequency", "damping", "mac"):
+                reason = KNOWN_MISSES.get((c, name, what))
+                marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+                out.append(pytest.param(c, name, what, marks=marks, id=f"cfg{c}-{name}-{what}"))
+    return out
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    out = tmp_path_factory.mktemp("identify")
+    return out, ident.run_campaign(list(DEFAULT_CONFIGS), out, jobs=2, records="save", progress=False)
+
+
+def test_outputs_written(campaign):
+    import pyuff
+
+    out, result = campaign
+    with open(out / "identified_modes.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == list(ident.HEADER) and len(rows) == 6 * len(DEFAULT_CONFIGS)
+    assert [r["name"] for r in rows[:6]] == list(MODE_NAMES)
+    with open(out / "step_damping.csv", newline="") as fh:
+        steps = list(csv.DictReader(fh))
+    assert len(steps) == len(rows) and sum(int(s["step_peaks"]) >= 3 for s in steps) >= len(rows) // 2
+    for c in DEFAULT_CONFIGS:
+        uff = pyuff.UFF(str(out / f"frf_cfg{c}.uff"))
+        assert uff.get_n_sets() == 16 and set(uff.get_set_types()) == {58}
+        mat = scipy.io.loadmat(out / f"frf_cfg{c}.mat")
+        assert mat["H"].shape[1:] == (4, 4) and mat["residues"].shape[1:] == (4, 4)
+        for png in (f"frf_cfg{c}.png", *(f"stabilisation_cfg{c}_{h}.png" for h in result["per_config"][c]["fits"])):
+            assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+        assert len(list((out / "records").glob(f"cfg{c}_*.h5"))) == 6
+    assert not list(out.glob(".*.partial"))  # atomic writes leave no temporary files
+
+
+def test_tests_stay_inside_the_rig_limits(campaign):
+    _, result = campaign
+    for c in DEFAULT_CONFIGS:
+        for test, md in result["per_config"][c]["tests"].items():
+            assert md["status"] == "ok", (c, test, md["status"])
+            assert md["saturated_samples"] == 0 and md["peak_accel_in_s2"] < 0.55 * 386.09, (c, test, md["peak_accel_in_s2"])
+            assert md["peak_stroke_m"] < 0.6 * 0.0127 / 2, (c, test, md["peak_stroke_m"])
+
+
+def test_identification_from_saved_records_is_the_same(campaign, tmp_path):
+    out, result = campaign
+    assert ident.main(["--config", "0", "--from-records", str(out), "--out", str(tmp_path), "--jobs", "1"]) == 0
+    with open(tmp_path / "identified_modes.csv", newline="") as fh:
+        again = {r["name"]: float(r["frequency_hz"] or "nan") for r in csv.DictReader(fh)}
+    for r in result["rows"][:6]:
+        assert again[r[2]] == pytest.approx(r[3], rel=1e-5, nan_ok=True)
+
+
+@pytest.mark.parametrize("config", DEFAULT_CONFIGS)
+def test_frequencies_match_the_golden_table(campaign, config):
+    golden = _golden()
+    rows = _rows(campaign[1])
+    for name in MODE_NAMES:
+        g, f = golden[(config, name)]["frequency_hz"], rows[(config, name)][3]
+        assert np.isfinite(f) == np.isfinite(g), (name, f, g)
+        if np.isfinite(g):
+            assert abs(f / g - 1) <= GOLDEN_TOL, f"configuration {config} {name}: {f:.4f} Hz, golden {g:.4f} Hz"
+
+
+@pytest.mark.parametrize("config, name, what", _cases(DEFAULT_CONFIGS))
+def test_accuracy_against_the_survey(campaign, config, name, what):
+    _check(_rows(campaign[1]), config, name, what)
+
+
+@pytest.fixture(scope="module")
+def full_campaign(tmp_path_factory):
+    out = tmp_path_factory.mktemp("identify_all")
+    return out, ident.run_campaign(list(range(7)), out, jobs=2, progress=False)
+
+
+@pytest.mark.slow
+def test_all_configurations_match_the_golden_table(full_campaign):
+    golden = _golden()
+    rows = _rows(full_campaign[1])
+    bad = []
+    for (c, name), r in rows.items():
+        g = golden[(c, name)]["frequency_hz"]
+        if np.isfinite(g) != np.isfinite(r[3]) or (np.isfinite(g) and abs(r[3] / g - 1) > GOLDEN_TOL):
+            bad.append((c, name, r[3], g))
+    assert not bad, bad
+    assert (full_campaign[0] / "uncertainty_coefficients.csv").exists() and (full_campaign[0] / "frequency_vs_moment.png").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config, name, what", _cases(range(7)))
+def test_all_42_values_against_the_survey(full_campaign, config, name, what):
+    _check(_rows(full_campaign[1]), config, name, what)
