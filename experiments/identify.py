@@ -2,7 +2,7 @@
 
     ironbird identify --config {0..6|all} --out DIR [--quick] [--rerun save|off] [--seed K]
                       [--jobs N] [--orders LO-HI] [--records save|off] [--from-records DIR]
-                      [--write-golden]
+                      [--write-golden] [--stiction on|off] [--deadzone on|off] [--amplitude-scale S]
 
 The tests, as on the article (Callahan 2019, section 4), per configuration:
 
@@ -23,8 +23,8 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
   damped second torsion modes near 29-32 Hz (not table modes, 0.7 % damping) ring up hardest.
   At these levels the peak acceleration stays below about 200 in/s^2 (0.52 g) and the armature
   stroke below 2.5 mm of +/-6.35 mm in every configuration; the interlock never trips;
-- two step tests for the thesis-style damping check, 0.2 s after the start, 6 s records: 1 V on
-  both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
+- two step tests for the thesis-style damping check, 0.2 s after the start, 6 s records: 2 V
+  on both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
   suspended article onto the stingers' end stops).
 
 Every run has its own seed, SeedSequence([seed, config, test index]), so results do not depend
@@ -81,6 +81,8 @@ Outputs (all written atomically):
 - DIR/identified_modes.csv: config,mode,name,frequency_hz,damping_ratio,true_frequency_hz,
   true_damping_ratio,mac (a table mode the identification did not find has empty values);
 - DIR/step_damping.csv: the step-response damping check beside the fitted damping;
+- DIR/test_log.csv: per test run its status, seed, peak acceleration (in/s^2), peak armature
+  stroke (mm), saturated samples, and the references chosen with the FRF's mirror asymmetry;
 - DIR/uncertainty_coefficients.csv and DIR/frequency_vs_moment.png (with three or more
   configurations, see ``uncertainty_coefficients``);
 - per configuration DIR/frf_cfg<N>.uff (dataset 58, 16 FRFs), DIR/frf_cfg<N>.mat,
@@ -95,6 +97,15 @@ Outputs (all written atomically):
 the committed regression table of tests/test_identify.py:
 
     ironbird identify --config all --out results/identify --write-golden
+
+Diagnostics (never for the golden table): ``--stiction off`` zeroes the armatures' friction,
+``--deadzone off`` the drive units' deadzone, ``--amplitude-scale`` scales every test signal.
+The armature stiction is what the identification on the rig as built stumbles over: at levels
+the accelerometers allow, the four armatures' 0.15 N of Coulomb friction on the wings roughly
+doubles the damping of the lightly damped modes and lowers the first bending frequencies by
+3-5 %; with both nonlinearities off (``--stiction off --deadzone off --amplitude-scale 0.4``,
+the thesis's noise kept) the same pipeline finds all 42 values, frequencies within 0.6 %, MAC
+>= 0.99, damping within 15 % but for two (first antisymmetric bending, +16 % and +18 %).
 """
 
 from __future__ import annotations
@@ -114,7 +125,7 @@ import numpy as np
 from experiments.common import config_list
 from rig.identification import FIT_BAND_HZ, IdentificationError, default_orders, estimate_frf_records, lsfd, mac
 from rig.identification.frf import FRF
-from rig.identification.lscf import ModalModel, check_orders, modal_parameters, pole_from_modal
+from rig.identification.lscf import ModalModel, check_orders, pole_from_modal
 from rig.identification.shapes import UNCLASSIFIED, mac_matrix, realise
 from rig.identification.stabilisation import Diagram, stabilisation
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
@@ -133,7 +144,7 @@ SETTLE_PERIODS = 1
 CHIRP_F0_HZ, CHIRP_F1_HZ = 1.0, 40.0
 TAPER_HZ = (14.0, 20.0)
 AMPLITUDE_V = {"gust": (1.8, 0.65), "aileron": (1.2, 0.5)}  # (below TAPER_HZ[0], above TAPER_HZ[1])
-STEP_V = {"step_sym": (1.0, 1.0), "step_anti": (0.6, -0.6)}  # (gust_left, gust_right)
+STEP_V = {"step_sym": (2.0, 2.0), "step_anti": (0.6, -0.6)}  # (gust_left, gust_right)
 STEP_AT_S, STEP_RECORD_S = 0.2, 6.0
 
 # ----------------------------------------------------------------------------- the picking
@@ -226,9 +237,10 @@ def run_test(task: tuple) -> tuple:
     seed, parameters, configurations, keep_run, stiction, amplitude_scale); returns (RigRecord,
     the Run when keep_run else None).
 
-    ``stiction`` False and ``amplitude_scale`` != 1 are diagnostics (``--stiction off``,
-    ``--amplitude-scale``): the first zeroes the armatures' friction on this rig's model copy, a
-    departure from the rig's hardware recorded in the metadata."""
+    ``stiction`` False, ``deadzone`` False and ``amplitude_scale`` != 1 are diagnostics
+    (``--stiction off``, ``--deadzone off``, ``--amplitude-scale``): they zero the armatures'
+    friction on this rig's model copy, or the drive units' deadzone, departures from the rig's
+    hardware recorded in the metadata."""
     from rig import runner
     from rig.article import STINGERS
 
@@ -240,6 +252,10 @@ def run_test(task: tuple) -> tuple:
     if not st.get("stiction", True):
         for stinger in STINGERS:
             rig.model.dof_frictionloss[rig.model.jnt_dofadr[rig.model.joint(f"{stinger}_armature").id]] = 0.0
+    if not st.get("deadzone", True):
+        import dataclasses
+
+        rig.units = {k: dataclasses.replace(u, deadzone_v=0.0) for k, u in rig.units.items()}
     if md["kind"] == "chirp":
         volts = scale * chirp_volts(name.split("_")[0], repeats)
         gust, ail = np.zeros((volts.size, 2)), np.zeros((volts.size, 2))
@@ -252,7 +268,7 @@ def run_test(task: tuple) -> tuple:
     run = rig.run(gust, seed=s, control_volts=ail, metadata={"identify_test": name})
     md = dict(md, seed=s, status=run.status, configuration=config, tare_s=run.metadata["tare_s"],
               ao_clipped_samples=run.metadata["ao_clipped_samples"], amplitude_scale=scale,
-              stiction=bool(st.get("stiction", True)),
+              stiction=bool(st.get("stiction", True)), deadzone=bool(st.get("deadzone", True)),
               peak_accel_in_s2=float(np.abs(run["accel_in_s2"]).max()) if run.n else 0.0,
               peak_stroke_m=float(np.abs(run["encoder_m"]).max()) if run.n else 0.0,
               saturated_samples=int(run["accel_saturated"].sum()) if run.n else 0)
@@ -330,12 +346,12 @@ def check_records(records: dict, config: int) -> None:
     missing = [name for name in INPUTS if name not in records]
     if missing:
         raise RecordError(f"configuration {config}: no chirp test of input(s) {', '.join(missing)} "
-                             f"(the identification needs one test per input: {', '.join(INPUTS)})")
+                          f"(the identification needs one test per input: {', '.join(INPUTS)})")
     for name in INPUTS:
         rec = records[name]
         if rec.status != "ok":
             raise RecordError(f"configuration {config}, test {name}: the run did not complete ({rec.status}); "
-                                 "an aborted test cannot be identified")
+                              "an aborted test cannot be identified")
         settle = int(rec.metadata.get("settle_periods", SETTLE_PERIODS)) * int(rec.metadata.get("period_samples", PERIOD_SAMPLES))
         period = int(rec.metadata.get("period_samples", PERIOD_SAMPLES))
         if rec.drive_v.shape[0] < settle + period:
@@ -548,7 +564,7 @@ def identify(records: dict, *, config: int, orders=None, band_hz=FIT_BAND_HZ, re
         skip = int(r.metadata.get("settle_periods", SETTLE_PERIODS)) * int(r.metadata.get("period_samples", PERIOD_SAMPLES))
         if int(r.metadata.get("driven_input", k)) != k:
             raise RecordError(f"configuration {config}, test {name}: its metadata says input "
-                                 f"{r.metadata.get('driven_input')} was driven, expected {k} ({name})")
+                              f"{r.metadata.get('driven_input')} was driven, expected {k} ({name})")
         recs.append((r.drive_v[skip:], r.accel[skip:]))
         n_periods.append((r.drive_v.shape[0] - skip) // int(r.metadata.get("period_samples", PERIOD_SAMPLES)))
     fs = records[INPUTS[0]].fs
@@ -934,7 +950,7 @@ def _identify_task(task):
 
 def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: int = 0, jobs: int = 2, orders=None,
                  rerun: bool = False, records: str = "off", from_records: Path | None = None,
-                 stiction: bool = True, amplitude_scale: float = 1.0,
+                 stiction: bool = True, deadzone: bool = True, amplitude_scale: float = 1.0,
                  parameters=DEFAULT_PARAMETERS, configurations_file=DEFAULT_CONFIGURATIONS, progress: bool = True) -> dict:
     """Tests (or saved records), identification and scoring of ``configs``; writes the outputs.
 
@@ -963,7 +979,7 @@ def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: in
         else:
             settings = {"repeats": repeats, "seed": seed, "parameters": str(parameters),
                         "configurations": str(configurations_file), "keep_run": records == "save",
-                        "stiction": stiction, "amplitude_scale": amplitude_scale}
+                        "stiction": stiction, "deadzone": deadzone, "amplitude_scale": amplitude_scale}
             tasks = [(c, i, settings) for c in configs for i in range(len(plan(repeats)))]
             results = pool.imap_unordered(run_test, tasks) if pool else map(run_test, tasks)
             bar = tqdm(total=len(tasks), desc="rig tests", unit="run", disable=not progress)
@@ -1067,8 +1083,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--from-records", type=Path, default=None, help="identify from saved test records instead of running the tests")
     p.add_argument("--stiction", choices=("on", "off"), default="on",
                    help="diagnostic: 'off' zeroes the armatures' friction on the rig's model copy (default on, the rig's hardware)")
+    p.add_argument("--deadzone", choices=("on", "off"), default="on",
+                   help="diagnostic: 'off' zeroes the drive units' 0.25 V deadzone (default on, the rig's hardware)")
     p.add_argument("--amplitude-scale", type=float, default=1.0,
-                   help="diagnostic: scale every test signal (default 1; without stiction about 0.6 keeps the accelerometers in range)")
+                   help="diagnostic: scale every test signal (default 1; with --stiction off --deadzone off, 0.4 keeps "
+                        "the accelerometers in range)")
     p.add_argument("--write-golden", action="store_true", help=f"rewrite {GOLDEN_TABLE.relative_to(GOLDEN_TABLE.parents[2])} "
                                                                 "(full setting, all configurations, seed 0)")
     p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS, help="parameter file")
@@ -1082,9 +1101,10 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         if args.write_golden and (args.quick or sorted(args.config) != list(range(7)) or args.seed != 0
-                                  or args.stiction != "on" or args.amplitude_scale != 1.0 or args.from_records is not None):
+                                  or args.stiction != "on" or args.deadzone != "on" or args.amplitude_scale != 1.0
+                                  or args.from_records is not None):
             raise ValueError("--write-golden needs the full setting: --config all, no --quick, seed 0, the rig's hardware "
-                             "(no --stiction off, no --amplitude-scale) and fresh tests (no --from-records)")
+                             "(no --stiction/--deadzone off, no --amplitude-scale) and fresh tests (no --from-records)")
         if not (0 < args.amplitude_scale <= 2.0):
             raise ValueError(f"--amplitude-scale {args.amplitude_scale!r}: expected 0 < scale <= 2")
         if args.orders is not None:
@@ -1096,7 +1116,8 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         result = run_campaign(args.config, args.out, quick=args.quick, seed=args.seed, jobs=args.jobs, orders=args.orders,
                               rerun=args.rerun == "save", records=args.records, from_records=args.from_records,
-                              stiction=args.stiction == "on", amplitude_scale=args.amplitude_scale,
+                              stiction=args.stiction == "on", deadzone=args.deadzone == "on",
+                              amplitude_scale=args.amplitude_scale,
                               parameters=args.parameters, configurations_file=args.configurations)
         wall = time.perf_counter() - t0
     except (ValueError, IdentificationError, params.ParameterError, configurations.ConfigurationError) as exc:
