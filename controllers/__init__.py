@@ -1,5 +1,15 @@
-"""Modal controllers of the Iron Bird rig (LQG, LQGF, mixed-sensitivity H-infinity, ...).
+"""Modal controllers of the Iron Bird rig: the thesis's suite (Callahan 2019, section 7).
 
-Populated by the controller-design work (issue 5); the rig's DAQ loop will load controllers
-saved from here.
+- ``weights``: washout, roll-offs and the thesis's mixed-sensitivity weights;
+- ``statespace``: the small state-space algebra the designs share (series, loop closure, ZOH);
+- ``lqg``: LQG / LQ designs on the modal model (2- and 4-mode, with and without roll-off);
+- ``hinf``: mixed-sensitivity H-infinity (MS, InvSens) and H-infinity on the modal LFT (HinfLFT);
+- ``suite``: the seven named designs, discretised at 500 Hz for the rig's DAQ loop.
+
+Convention everywhere: a controller K maps the four accelerometers y (in/s^2, tared) to the two
+aileron forces u (N) with u = K y (the sign of the feedback is inside K), as the rig's loop runs it.
 """
+
+
+class DesignError(ValueError):
+    """A design that cannot be made as asked; the message names the controller and the cause."""

@@ -13,6 +13,8 @@ COMMANDS = {
     "run": ("experiments.run", "one experiment on the rig (500 Hz DAQ loop), recorded to HDF5 and Rerun"),
     "bench": ("experiments.bench", "benchmark: bare stepping vs open- and closed-loop experiments"),
     "identify": ("experiments.identify", "modal identification from chirp tests on the rig, scored against the survey"),
+    "design": ("experiments.design", "the thesis's controller suite on a modal model, discretised at 500 Hz for the rig"),
+    "robustness": ("experiments.robustness", "robustness of the controllers: multiplicative, modal-delta sweep, mu, disk margins"),
 }
 
 

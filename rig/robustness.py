@@ -1,0 +1,228 @@
+"""Robustness of a modal controller (Callahan 2019, section 8) and the rig-loop stability check.
+
+Conventions: P (4 x 2) the plant from aileron forces (N) to accelerometers (in/s^2), K (2 x 4)
+with u = K y. Output sensitivity S = (I - P K)^-1, complementary sensitivity T = I - S.
+
+- Multiplicative (20 %): robust stability || 0.2 T ||_inf < 1, robust performance
+  || |W1 S| + |0.2 T| ||_inf < 1 with W1 = 1 / sup_w ||P|| (largest singular values, added per
+  frequency). Reported as the percentage of the 20 % level admitted: 100 / (0.2 sup ||T||) for
+  stability; for performance the largest alpha with sup (s(W1 S) + alpha 0.2 s(T)) < 1.
+- Modal delta (``rig.lft``): delta swept in both directions until the closed loop loses internal
+  stability (rs) or the performance test sup_w ||S P|| < sup_w ||P|| of that plant fails (rp);
+  the margin is 100 min(|delta_-|, |delta_+|) percent of a unit delta.
+- Structured singular value for Delta = delta I (one repeated real scalar): exact, from the real
+  eigenvalues of M(jw), the closed loop seen by the delta channels: mu(w) = max |real lambda|.
+  1 / sup mu is the stability margin, which the sweep must reproduce.
+- Disk margins (python-control) at the plant input and output.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from controllers.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
+from rig import lft
+from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
+
+MULTIPLICATIVE_LEVEL = 0.2
+DELTA_CAP = 5.0  # sweeps stop at 500 % of a unit delta
+OMEGA = 2 * np.pi * np.logspace(np.log10(0.5), np.log10(60.0), 700)  # rad/s
+
+
+def _sigma_max(H: np.ndarray) -> np.ndarray:
+    return np.linalg.svd(H, compute_uv=False)[..., 0]
+
+
+def sensitivities(P_jw: np.ndarray, K_jw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """S and T (n_w, 4, 4) from P (n_w, 4, 2) and K (n_w, 2, 4), u = K y."""
+    I = np.eye(P_jw.shape[1])
+    S = np.linalg.inv(I - P_jw @ K_jw)
+    return S, I - S
+
+
+def multiplicative(P: control.StateSpace, K: control.StateSpace, omega=OMEGA, level: float = MULTIPLICATIVE_LEVEL) -> tuple[float, float]:
+    """(rs %, rp %) of the 20 % multiplicative uncertainty admitted."""
+    Pj, Kj = freqresp(P, omega), freqresp(K, omega)
+    S, T = sensitivities(Pj, Kj)
+    sT, sP = _sigma_max(T), _sigma_max(Pj)
+    rs = 100.0 / (level * np.max(sT))
+    w1S = _sigma_max(S) / np.max(sP)
+    rp = 0.0 if np.any(w1S >= 1) else 100.0 * float(np.min((1 - w1S) / (level * sT)))
+    return float(rs), float(rp)
+
+
+def _stable(model: ModalModel, K, delta: float, U) -> bool:
+    try:
+        P = model.perturbed(delta, U).ss(CONTROL_INPUTS)
+    except ModelError:
+        return False
+    return is_stable(closed_loop_A(P, K))
+
+
+def _performs(model: ModalModel, K, delta: float, U, omega=OMEGA) -> bool:
+    try:
+        P = model.perturbed(delta, U).ss(CONTROL_INPUTS)
+    except ModelError:
+        return False
+    if not is_stable(closed_loop_A(P, K)):
+        return False
+    Pj, Kj = freqresp(P, omega), freqresp(K, omega)
+    S, _ = sensitivities(Pj, Kj)
+    return bool(np.max(_sigma_max(S @ Pj)) < np.max(_sigma_max(Pj)))
+
+
+def _first_failure(test, direction: float, step: float = 0.05, cap: float = DELTA_CAP, tol: float = 1e-3) -> float:
+    """Smallest |delta| along ``direction`` at which test(delta) fails (cap if none), by grid then bisection."""
+    if not test(0.0):
+        return 0.0
+    prev = 0.0
+    d = step
+    while d <= cap + 1e-12:
+        if not test(direction * d):
+            lo, hi = prev, d
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if test(direction * mid) else (lo, mid)
+            return lo
+        prev, d = d, d + step
+    return cap
+
+
+@dataclass(frozen=True)
+class ModalMargins:
+    rs_minus: float  # delta at which stability is lost, raising the frequencies (delta < 0 with U < 0)
+    rs_plus: float
+    rp_minus: float
+    rp_plus: float
+
+    @property
+    def rs_pct(self) -> float:
+        return 100.0 * min(self.rs_minus, self.rs_plus)
+
+    @property
+    def rp_pct(self) -> float:
+        return 100.0 * min(self.rp_minus, self.rp_plus)
+
+
+def modal_sweep(model: ModalModel, K: control.StateSpace, U: dict[str, float]) -> ModalMargins:
+    """Delta sweep of the family w_k (1 + U_k delta) with K in the loop (both signs of delta)."""
+    st = lambda d: _stable(model, K, d, U)  # noqa: E731
+    pf = lambda d: _performs(model, K, d, U)  # noqa: E731
+    return ModalMargins(_first_failure(st, -1.0), _first_failure(st, +1.0), _first_failure(pf, -1.0, step=0.1),
+                        _first_failure(pf, +1.0, step=0.1))
+
+
+def delta_loop(model: ModalModel, K: control.StateSpace, U: dict[str, float]) -> control.StateSpace:
+    """M: the closed loop from the delta channels' inputs to their outputs (p x p)."""
+    G = lft.modal_lft(model, U, inputs=CONTROL_INPUTS)
+    p = lft.n_delta(model, U)
+    return lower_lft(G, p, p, K)
+
+
+def mu_repeated_real(model: ModalModel, K: control.StateSpace, U: dict[str, float], omega=OMEGA) -> np.ndarray:
+    """mu(w) for Delta = delta I on the grid ``omega``: the largest |lambda| among the eigenvalues
+    of M(jw) that are real there (0 where none is).
+
+    A real eigenvalue of a complex M(jw) occurs at isolated frequencies, between grid points:
+    eigenvalues are tracked from one frequency to the next and, where one's imaginary part
+    changes sign, its real part at the crossing (linear interpolation) is assigned to the nearer
+    grid point. At w = 0, M is real and its real eigenvalues count directly.
+    """
+    omega = np.asarray(omega, dtype=float)
+    Mj = freqresp(delta_loop(model, K, U), omega)
+    lam = np.linalg.eigvals(Mj)  # (n_w, p)
+    mu = np.zeros(len(omega))
+    tol = 1e-9
+    for i in range(len(omega)):
+        real = np.abs(lam[i].imag) <= tol * max(1.0, np.max(np.abs(lam[i])))
+        if np.any(real):
+            mu[i] = max(mu[i], float(np.max(np.abs(lam[i].real[real]))))
+    for i in range(len(omega) - 1):
+        a, b = lam[i], lam[i + 1]
+        order = np.argmin(np.abs(a[:, None] - b[None, :]), axis=1)  # nearest-neighbour tracking
+        for j, k in enumerate(order):
+            ya, yb = a[j].imag, b[k].imag
+            if ya == 0 or yb == 0 or np.sign(ya) == np.sign(yb):
+                continue
+            t = ya / (ya - yb)
+            x = abs(a[j].real + t * (b[k].real - a[j].real))
+            idx = i if t < 0.5 else i + 1
+            mu[idx] = max(mu[idx], x)
+    return mu
+
+
+def mu_margin_pct(model: ModalModel, K, U, omega=None) -> float:
+    """100 / sup mu, on a grid refined around every closed-loop resonance: the stability margin
+    (percent of a unit delta) that the modal sweep must reproduce."""
+    A = closed_loop_A(model.ss(CONTROL_INPUTS), K)
+    ev = np.linalg.eigvals(A)
+    w_res = np.abs(ev.imag[(ev.imag > 0) & (np.abs(ev) < 2 * np.pi * 200)])
+    grid = OMEGA if omega is None else omega
+    dense = np.unique(np.concatenate([[0.0], grid] + [w * np.linspace(0.5, 1.5, 301) for w in w_res]))
+    mu = mu_repeated_real(model, K, U, dense)
+    peak = float(np.max(mu))
+    return float("inf") if peak == 0 else 100.0 / peak
+
+
+def disk_margins(P: control.StateSpace, K: control.StateSpace, omega=OMEGA) -> dict[str, float]:
+    """Balanced disk margins (skew 0) at the plant input (L = -K P) and output (L = -P K)."""
+    out = {}
+    for where, L in (("input", -K * P), ("output", -P * K)):
+        dm, dgm, dpm = control.disk_margins(L, omega)
+        out[f"dm_{where}"] = float(dm)
+        out[f"dgm_{where}_db"] = float(20 * np.log10(dgm)) if np.isfinite(dgm) and dgm > 0 else float("inf")
+        out[f"dpm_{where}_deg"] = float(dpm)
+    return out
+
+
+def rig_loop_A(plant: ModalModel, controller, delay_samples: int = 1, sensor_bandwidth_hz: float | None = None) -> np.ndarray:
+    """State matrix of the rig's sampled loop: ZOH plant at the controller's rate, the ADXL203
+    output filter, the discrete controller and ``delay_samples`` of computational delay.
+
+    ``controller`` is a ``rig.runner.DiscreteController``. Spectral radius < 1: stable.
+    """
+    from controllers.statespace import c2d
+    from rig.accelerometers import BANDWIDTH_HZ
+
+    dt = controller.dt
+    Ad, Bd, C, D = parts(c2d(plant.ss(CONTROL_INPUTS), dt))
+    a = np.exp(-2 * np.pi * (BANDWIDTH_HZ if sensor_bandwidth_hz is None else sensor_bandwidth_hz) * dt)
+    Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
+    nx, nk, ny, nu = Ad.shape[0], Ak.shape[0], C.shape[0], Bd.shape[1]
+    nd = nu * delay_samples
+    Z = np.zeros
+    # state [x; s_prev; xk; z_1..z_d], z_1 the oldest command (applied now)
+    n = nx + ny + nk + nd
+    M = np.zeros((n, n))
+    ix, isx, ik, iz = slice(0, nx), slice(nx, nx + ny), slice(nx + ny, nx + ny + nk), slice(nx + ny + nk, n)
+    Sel = Z((nu, nd))
+    if nd:
+        Sel[:, :nu] = np.eye(nu)  # u_applied = z_1
+    # s[k] = a s_prev + (1 - a)(C x + D u_applied)
+    s_row = np.hstack([(1 - a) * C, a * np.eye(ny), Z((ny, nk)), (1 - a) * D @ Sel])
+    c_row = np.hstack([Dk @ s_row[:, :nx], Dk @ s_row[:, nx:nx + ny], Ck, Dk @ s_row[:, nx + ny + nk:]])
+    M[ix, ix] = Ad
+    M[ix, iz] = Bd @ Sel
+    M[isx] = s_row
+    M[ik] = Bk @ s_row
+    M[ik, ik] += Ak
+    if nd:
+        shift = np.zeros((nd, n))
+        shift[:nd - nu, nx + ny + nk + nu:] = np.eye(nd - nu)
+        shift[nd - nu:] = c_row
+        M[iz] = shift
+    return M
+
+
+def rig_loop_stable(plant: ModalModel, controller, delay_samples: int = 1) -> tuple[bool, float]:
+    rho = float(np.max(np.abs(np.linalg.eigvals(rig_loop_A(plant, controller, delay_samples)))))
+    return rho < 1.0, rho
+
+
+def fitted_delta(freqs_hz: np.ndarray, nominal_hz: np.ndarray, U: np.ndarray) -> float:
+    """The delta that best explains a configuration's frequencies: least squares of f/f0 - 1 = U delta."""
+    U = np.asarray(U, dtype=float)
+    return float(U @ (np.asarray(freqs_hz) / np.asarray(nominal_hz) - 1) / (U @ U))
