@@ -197,26 +197,24 @@ def full_state_space(model: ModalModel, inputs=CONTROL_INPUTS) -> control.StateS
     return model.ss(inputs)
 
 
-def controllability_observability(sys: control.StateSpace, tol: float | None = None) -> dict:
-    """Ranks of the controllability and observability matrices (SVD with a relative tolerance)."""
-    def rank(M):
-        s = np.linalg.svd(M, compute_uv=False)
-        return int(np.sum(s > (tol if tol is not None else s[0] * max(M.shape) * 1e-12)))
+def controllability_observability(sys: control.StateSpace, rtol: float = 1e-9) -> dict:
+    """Controllability and observability ranks by the PBH test, one pole at a time.
 
-    # Balance first: the modal states differ by orders of magnitude in scale.
-    A, B, C = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C)
+    The Krylov matrices [B, AB, ...] of lightly damped modes spanning 5-30 Hz are too badly
+    conditioned for a numerical rank; a pole lam is uncontrollable when [A - lam I, B] loses
+    rank (its smallest singular value, relative to the matrix's norm, below ``rtol``).
+    """
+    A, B, C = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (sys.A, sys.B, sys.C))
     n = A.shape[0]
-    Wc = control.lyap(A, B @ B.T) if _stable(A) else None
-    Wo = control.lyap(A.T, C.T @ C) if _stable(A) else None
-    out = {"states": n, "controllability_rank": rank(control.ctrb(A, B)), "observability_rank": rank(control.obsv(A, C))}
-    if Wc is not None:
-        out["gramian_controllability_rank"] = rank(Wc)
-        out["gramian_observability_rank"] = rank(Wo)
-    return out
+    lam = np.linalg.eigvals(A)
 
+    def lost(M: np.ndarray) -> bool:
+        s = np.linalg.svd(M, compute_uv=False)
+        return s[-1] < rtol * s[0]
 
-def _stable(A: np.ndarray) -> bool:
-    return bool(np.all(np.linalg.eigvals(A).real < 0))
+    unc = sum(lost(np.hstack([A - l * np.eye(n), B])) for l in lam)
+    uno = sum(lost(np.vstack([A - l * np.eye(n), C])) for l in lam)
+    return {"states": n, "controllability_rank": n - int(unc), "observability_rank": n - int(uno)}
 
 
 def hankel_singular_values(sys: control.StateSpace) -> np.ndarray:

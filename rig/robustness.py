@@ -158,6 +158,8 @@ def mu_margin_pct(model: ModalModel, K, U, omega=None) -> float:
     """100 / sup mu, on a grid refined around every closed-loop resonance: the stability margin
     (percent of a unit delta) that the modal sweep must reproduce."""
     A = closed_loop_A(model.ss(CONTROL_INPUTS), K)
+    if not is_stable(A):
+        return 0.0  # no margin: the nominal loop is already unstable
     ev = np.linalg.eigvals(A)
     w_res = np.abs(ev.imag[(ev.imag > 0) & (np.abs(ev) < 2 * np.pi * 200)])
     grid = OMEGA if omega is None else omega
@@ -218,8 +220,16 @@ def rig_loop_A(plant: ModalModel, controller, delay_samples: int = 1, sensor_ban
 
 
 def rig_loop_stable(plant: ModalModel, controller, delay_samples: int = 1) -> tuple[bool, float]:
-    rho = float(np.max(np.abs(np.linalg.eigvals(rig_loop_A(plant, controller, delay_samples)))))
+    """(stable, spectral radius) of the rig's sampled loop."""
+    rho, _ = rig_loop_worst(plant, controller, delay_samples)
     return rho < 1.0, rho
+
+
+def rig_loop_worst(plant: ModalModel, controller, delay_samples: int = 1) -> tuple[float, float]:
+    """(spectral radius, frequency in Hz of that eigenvalue) of the rig's sampled loop."""
+    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_samples))
+    i = int(np.argmax(np.abs(z)))
+    return float(np.abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * controller.dt))
 
 
 def fitted_delta(freqs_hz: np.ndarray, nominal_hz: np.ndarray, U: np.ndarray) -> float:

@@ -1,0 +1,198 @@
+"""Modal models, the controller suite, robustness figures and controller files (issue 5)."""
+
+import control
+import mujoco
+import numpy as np
+import pytest
+from scipy.signal import butter, filtfilt
+
+from controllers import DesignError, hinf, lqg, suite
+from controllers.statespace import closed_loop_A, freqresp, is_stable
+from rig import lft, modal, modal_model as mm, robustness
+from rig.reference import MODE_NAMES, fe_frequencies_hz
+
+
+@pytest.fixture(scope="module")
+def models(nominal):
+    modes = modal.normal_modes(nominal.model, nominal.qpos_eq)
+    return {"full": mm.rig_model(nominal, modes), "analytic": mm.analytic_model(nominal, modes),
+            "fe-thesis": mm.fe_thesis_model(nominal, modes)}
+
+
+@pytest.fixture(scope="module")
+def fe_designs(models):
+    return {n: suite.design(n, models["fe-thesis"]) for n in suite.NAMES}
+
+
+def test_rig_model_matches_mujoco_step(nominal, models):
+    """The full linear model's accelerometer response to a 1 N coil step is MuJoCo's (below 40 Hz)."""
+    m, d = nominal.model, nominal.make_data()
+    aid = m.actuator("coil_aileron_left").id
+    sid = [m.sensor_adr[m.sensor(a).id] + 2 for a in mm.ACCELEROMETERS]  # z: the sensing axis
+    mujoco.mj_forward(m, d)
+    y0 = d.sensordata[sid].copy()
+    n = int(0.3 / m.opt.timestep)
+    sim = np.empty((n, 4))
+    for i in range(n):
+        d.ctrl[aid] = 1.0
+        mujoco.mj_step(m, d)
+        sim[i] = (d.sensordata[sid] - y0) * mm.IN_PER_M
+    t = np.arange(1, n + 1) * m.opt.timestep
+    lin = np.asarray(control.forced_response(models["full"].ss(("aileron_left",)), t, np.ones_like(t)).outputs).T
+    b, a = butter(4, 40 * 2 * m.opt.timestep)
+    fs, fl = filtfilt(b, a, sim, axis=0), filtfilt(b, a, lin, axis=0)
+    assert np.linalg.norm(fs - fl) / np.linalg.norm(fs) < 0.03
+
+
+def test_modal_models_follow_their_sources(models):
+    an, fe = models["analytic"], models["fe-thesis"]
+    assert an.names == MODE_NAMES == fe.names
+    np.testing.assert_allclose(fe.frequencies_hz, fe_frequencies_hz(0))
+    np.testing.assert_allclose(fe.damping_ratios, [0.12, 0.12, 0.08, 0.08, 0.02, 0.02], rtol=1e-9)
+    np.testing.assert_allclose(an.damping_ratios, [0.12, 0.12, 0.08, 0.08, 0.02, 0.02], rtol=0.02)
+    np.testing.assert_array_equal(fe.v_in, an.v_in)  # same shapes, other frequencies
+    # The full model's first bending frequency is the analytic model's.
+    i = models["full"].names.index("bending_1_sym")
+    assert models["full"].frequencies_hz[i] == pytest.approx(an.frequencies_hz[0])
+
+
+def test_lft_closes_to_the_perturbed_family(models):
+    m6 = models["analytic"]
+    U = lft.measured_U()
+    G = lft.modal_lft(m6, U, mm.CONTROL_INPUTS)
+    w = 2 * np.pi * np.linspace(1, 40, 120)
+    for delta in (-1.0, 0.5, 1.3):
+        a = freqresp(lft.close_delta(G, 6, delta), w)
+        b = freqresp(m6.perturbed(delta, U).ss(), w)
+        assert np.max(np.abs(a - b)) < 1e-9 * np.max(np.abs(b))
+    f = m6.perturbed(1.0, U).frequencies_hz
+    np.testing.assert_allclose(f, m6.frequencies_hz * np.sqrt(1 + 2 * np.array(list(U.values()))))
+
+
+def test_ranks_and_balanced_truncation(models):
+    sys6 = models["analytic"].ss()
+    r = mm.controllability_observability(sys6)
+    assert r["states"] == 12 and r["controllability_rank"] == 12 and r["observability_rank"] == 12
+    hsv = mm.hankel_singular_values(sys6)
+    assert np.all(np.diff(hsv) <= 1e-12 * hsv[0])
+    red = mm.balanced_truncation(sys6, 8)
+    assert red.nstates == 8
+    with pytest.raises(mm.ModelError, match="order 13"):
+        mm.balanced_truncation(sys6, 13)
+
+
+def test_every_design_stabilises_its_design_model(fe_designs):
+    for name, d in fe_designs.items():
+        assert d.modes == suite.MODES[name]
+        assert is_stable(d.closed_loop_A()), name
+        assert d.K.ninputs == 4 and d.K.noutputs == 2
+
+
+def test_lqg_raises_the_first_bending_damping(fe_designs):
+    from controllers.statespace import min_damping
+
+    A = fe_designs["LQG"].closed_loop_A()
+    assert min_damping(A, 2.0) > 2 * 0.12  # the thesis aimed at about 4x on its own model
+
+
+def test_hinf_gammas(fe_designs):
+    assert fe_designs["MS"].gamma < 1.0  # the issue's floor (the thesis: 0.65)
+    assert fe_designs["HinfLFT"].gamma <= 1.0  # certifies the modal LFT at |delta| <= 1
+
+
+def test_discrete_controller_matches_continuous_below_50_hz(fe_designs):
+    f = np.linspace(0.5, 50, 200)
+    w = 2 * np.pi * f
+    for name, d in fe_designs.items():
+        dc = d.discrete()
+        z = np.exp(1j * w * dc.dt)
+        Hd = np.array([dc.C @ np.linalg.solve(zz * np.eye(dc.n_states) - dc.A, dc.B) + dc.D for zz in z])
+        Hc = freqresp(d.K, w)
+        # A zero-order hold is the continuous response behind half a sample of delay.
+        err = np.abs(Hd * np.exp(1j * w * dc.dt / 2)[:, None, None] - Hc).max() / np.abs(Hc).max()
+        assert err < 0.01, (name, err)
+
+
+def test_mu_reproduces_the_delta_sweep(fe_designs):
+    for name in ("LQG", "MS"):
+        d = fe_designs[name]
+        U = lft.measured_U(d.model.names)
+        sweep = robustness.modal_sweep(d.model, d.K, U)
+        assert robustness.mu_margin_pct(d.model, d.K, U) == pytest.approx(sweep.rs_pct, rel=0.01), name
+
+
+def test_robustness_figures_are_reproducible(models):
+    d1 = suite.design("LQG", models["fe-thesis"])
+    d2 = suite.design("LQG", models["fe-thesis"])
+    a = robustness.multiplicative(d1.model.ss(), d1.K) + (robustness.modal_sweep(d1.model, d1.K, lft.measured_U(d1.model.names)).rs_pct,)
+    b = robustness.multiplicative(d2.model.ss(), d2.K) + (robustness.modal_sweep(d2.model, d2.K, lft.measured_U(d2.model.names)).rs_pct,)
+    assert a == b
+    assert 0 < a[0] and 0 <= a[1] <= a[0]
+
+
+def test_multiplicative_margin_of_a_known_loop():
+    """A SISO loop with T = 1 / (s + 2) (peak 0.5): 20 % uncertainty is admitted 10 times over."""
+    P = control.ss(control.tf([1], [1, 1]))
+    K = control.ss([], [], [], [[-1.0]])  # u = -y
+    rs, _ = robustness.multiplicative(P, K, omega=np.logspace(-3, 3, 400))
+    assert rs == pytest.approx(100 / (0.2 * 0.5), rel=1e-3)
+
+
+def test_controller_file_round_trip_runs_on_the_rig(fe_designs, nominal, tmp_path):
+    from rig import signals
+    from rig.runner import DiscreteController, run_experiment
+
+    dc = fe_designs["LQGF"].discrete()
+    path = dc.save(tmp_path / "LQGF.npz")
+    back = DiscreteController.load(path)
+    for attr in ("A", "B", "C", "D"):
+        np.testing.assert_array_equal(getattr(back, attr), getattr(dc, attr))
+    assert back.name == "LQGF" and back.dt == dc.dt and back.output_unit == "N"
+    run = run_experiment(nominal, signals.excitation("sym-sine-burst", 1.0, 0.5), back, seed=3)
+    assert run.ok
+    assert np.all(np.isfinite(run["control_output"])) and np.max(np.abs(run["control_output"])) > 0
+
+
+def test_bad_designs_are_refused_with_the_cause(models):
+    m2 = models["fe-thesis"].select(MODE_NAMES[:2])
+    with pytest.raises(DesignError, match=r"LQG: Q is \(2, 2\)"):
+        lqg.lqg(m2, np.eye(2), np.eye(2), name="LQG")
+    with pytest.raises(DesignError, match="MS: no H-infinity controller reaches gamma = 0.1"):
+        hinf.mixed_sensitivity(m2, gamma=0.1)
+    with pytest.raises(DesignError, match="MS: weight W2 is improper"):
+        hinf.mixed_sensitivity(m2, W2=control.tf([1, 0, 0], [1, 1]))
+    with pytest.raises(DesignError, match="unknown controller 'LQR'"):
+        suite.design("LQR", models["fe-thesis"])
+    # A design that destabilises its own model: strong positive feedback of every accelerometer.
+    bad = suite.Design("Bad", 2, control.ss([], [], [], 50.0 * np.ones((2, 4))), m2)
+    with pytest.raises(DesignError, match="Bad: the design does not stabilise its own 2-mode model"):
+        suite._check_stable(bad)
+
+
+def test_model_sizes_are_checked():
+    with pytest.raises(mm.ModelError, match="v_in has shape"):
+        mm.ModalModel(("a",), np.array([5.0]), np.eye(1), np.zeros((3, 1)), np.zeros((4, 1)))
+
+
+def test_rig_loop_of_a_zero_controller_is_the_open_loop(models):
+    from rig.runner import DiscreteController
+
+    zero = DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), np.zeros((2, 4)), 0.002)
+    rho, _ = robustness.rig_loop_worst(models["full"], zero)
+    assert rho < 1.0
+    destabilising = DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), 5.0 * np.ones((2, 4)), 0.002)
+    assert not robustness.rig_loop_stable(models["full"], destabilising)[0]
+
+
+def test_design_cli(tmp_path, capsys):
+    from experiments import design
+
+    assert design.main(["--model-source", "identified", "--out", str(tmp_path)]) == 2
+    assert "needs --identified" in capsys.readouterr().err
+    assert design.main(["--model-source", "fe-thesis", "--out", str(tmp_path), "--controllers", "LQG,MS", "--plots", "off"]) == 0
+    lines = (tmp_path / "design_report.csv").read_text().splitlines()
+    assert lines[0].startswith("controller,modes,states,gamma,min_damping_open,min_damping_closed,stable_on_design_model,stable_on_rig_linear_model")
+    assert [ln.split(",")[0] for ln in lines[1:]] == ["LQG", "MS"]
+    assert (tmp_path / "LQG.npz").exists() and (tmp_path / "MS.npz").exists()
+    with pytest.raises(SystemExit):
+        design.main(["--out", str(tmp_path), "--controllers", "LQG,Nope"])
