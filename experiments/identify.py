@@ -790,19 +790,12 @@ def record_identification(path: Path, ident: Identification, article) -> Path:
     (the model is read after the identification, as the truth is for scoring).
     """
     import rerun as rr
-    from rerun_loader_mjcf import MJCFLogger, MJCFRecorder
 
-    from rig.article import ACCELEROMETERS
     from rig.modal import normal_modes, site_vertical_jacobian
-    from rig.plots import poses
+    from rig.recording import TIMELINE, animate, log_article, rrd_file
 
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    rec = rr.RecordingStream(f"ironbird_identify_cfg{ident.config}")
-    rec.save(tmp)
-    try:
-        rec.set_log_tick_enabled(False)
-        rec.set_log_time_enabled(False)
+    with rrd_file(path, f"ironbird_identify_cfg{ident.config}") as rec:
         f = ident.frf.f_hz
         k = (f >= 1.0) & (f <= 40.0)
         colours = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40)]
@@ -825,16 +818,12 @@ def record_identification(path: Path, ident: Identification, article) -> Path:
                 if m.half == half:
                     rec.log(f"/stabilisation/{half}/picks/{m.f_hz:.3f}Hz",
                             rr.LineStrips2D([[(m.f_hz, 0), (m.f_hz, top)]], colors=[(255, 160, 0)], labels=[m.name]), static=True)
-        rec.log("/rig", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         model = article.model
-        logger = MJCFLogger(model, entity_path_prefix="/rig")
-        rec.set_time("mode_frame", sequence=0)
-        logger.log_model(recording=rec)
+        bodies, frame = log_article(rec, article), 0
         modes = normal_modes(model, article.qpos_eq)
         J = site_vertical_jacobian(model, article.qpos_eq)
         elastic = [i for i, fr in enumerate(modes.frequencies_hz) if 2.0 < fr < 36.0]
         Phi = modes.shapes[:, elastic]
-        bodies, frame = MJCFRecorder(logger, timeline_name="mode_frame", recording=rec), 0
         phases = 2 * np.pi * np.arange(80) / 40
         for name in MODE_NAMES:
             m = ident.table.get(name)
@@ -843,23 +832,10 @@ def record_identification(path: Path, ident: Identification, article) -> Path:
             psi = realise(m.shape)
             q = Phi @ np.linalg.lstsq(J @ Phi, psi, rcond=None)[0]
             a = 0.05 / max(float(np.max(np.abs(J @ q))), 1e-12)
-            rec.set_time("mode_frame", sequence=frame)
+            rec.set_time(TIMELINE, sequence=frame)
             rec.log("/modes/log", rr.TextLog(f"{name}: identified {m.f_hz:.3f} Hz, damping {m.zeta:.4f}"))
-            for ph in phases:
-                rec.set_time("mode_frame", sequence=frame)
-                data = poses(model, article.qpos_eq + a * np.sin(ph) * q)
-                bodies.record(data, sequence=frame)
-                rec.log("/rig/accelerometers", rr.Points3D([data.site(s).xpos for s in ACCELEROMETERS],
-                                                           labels=list(ACCELEROMETERS), colors=[220, 20, 60], radii=0.012))
-                frame += 1
+            frame = animate(rec, bodies, article, a * q, frame, phases)
         bodies.flush()
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        tmp.unlink(missing_ok=True)
-        raise
     return path
 
 

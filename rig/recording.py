@@ -16,7 +16,9 @@ Timeline ``mode_frame`` (sequence): the modes play one after another, ``cycles``
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Callable, Iterator
 
 import numpy as np
 import rerun as rr
@@ -48,6 +50,57 @@ def blueprint(frames_per_second: float = 20.0) -> rrb.Blueprint:
     )
 
 
+@contextmanager
+def rrd_file(path, application_id: str, default_blueprint: rrb.Blueprint | None = None) -> Iterator[rr.RecordingStream]:
+    """A recording saved to ``path`` (.rrd) under a temporary name, renamed into place only when
+    the block completes; on any error (or an interrupt) the partial file is removed.
+
+    Log time and ticks are off: the recordings' timelines are the ones the caller sets.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    rec = rr.RecordingStream(application_id)
+    rec.save(tmp, default_blueprint=default_blueprint)
+    try:
+        rec.set_log_tick_enabled(False)
+        rec.set_log_time_enabled(False)
+        yield rec
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        rec.disconnect()
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def log_article(rec: rr.RecordingStream, article: ArticleModel) -> MJCFRecorder:
+    """The article's geometry (static) and its rest pose at frame 0; returns the pose recorder
+    on the ``mode_frame`` timeline (call its ``flush`` when done)."""
+    rec.log(ROOT, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    logger = MJCFLogger(article.model, entity_path_prefix=ROOT)
+    rec.set_time(TIMELINE, sequence=0)
+    logger.log_model(recording=rec)  # geometry (static) + poses at model.qpos0
+    return MJCFRecorder(logger, timeline_name=TIMELINE, recording=rec)
+
+
+def animate(rec: rr.RecordingStream, bodies: MJCFRecorder, article: ArticleModel, q: np.ndarray, frame: int,
+            phases: np.ndarray, on_frame: Callable[[], None] | None = None) -> int:
+    """Frames qpos_eq + sin(phase) q from ``frame`` on, with the accelerometer sites; returns the next frame."""
+    for phase in phases:
+        rec.set_time(TIMELINE, sequence=frame)
+        data = poses(article.model, article.qpos_eq + np.sin(phase) * q)
+        bodies.record(data, sequence=frame)  # batched logger.log_data(data)
+        rec.log(f"{ROOT}/accelerometers", rr.Points3D(
+            [data.site(s).xpos for s in ACCELEROMETERS], labels=list(ACCELEROMETERS),
+            colors=[220, 20, 60], radii=0.012))
+        if on_frame is not None:
+            on_frame()
+        frame += 1
+    return frame
+
+
 def record_mode_shapes(article: ArticleModel, modes: Modes, path, names=MODE_NAMES, cycles: int = 2,
                        frames_per_cycle: int = 40, amplitude_m: float = 0.05) -> Path:
     """Write ``path`` (.rrd): the article animated in each table mode of ``names`` in turn.
@@ -57,42 +110,15 @@ def record_mode_shapes(article: ArticleModel, modes: Modes, path, names=MODE_NAM
     Returns the path; the ``mode_frame`` timeline holds len(names) * cycles * frames_per_cycle frames.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    model = article.model
-    rec = rr.RecordingStream(f"ironbird_{article.config.name}_modes")
-    rec.save(tmp, default_blueprint=blueprint())
-    try:
-        rec.set_log_tick_enabled(False)  # only the mode_frame timeline
-        rec.set_log_time_enabled(False)
-        rec.log(ROOT, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        logger = MJCFLogger(model, entity_path_prefix=ROOT)
-        rec.set_time(TIMELINE, sequence=0)
-        logger.log_model(recording=rec)  # geometry (static) + poses at model.qpos0
-
-        frame, bodies = 0, MJCFRecorder(logger, timeline_name=TIMELINE, recording=rec)
+    with rrd_file(path, f"ironbird_{article.config.name}_modes", blueprint()) as rec:
+        bodies, frame = log_article(rec, article), 0
         phases = 2 * np.pi * np.arange(cycles * frames_per_cycle) / frames_per_cycle
         for name in names:
             i = modes.table[name]
             f_hz, shape = float(modes.frequencies_hz[i]), modes.shapes[:, i]
-            a = mode_scale(article, shape, amplitude_m)
             rec.set_time(TIMELINE, sequence=frame)
             rec.log("/modes/log", rr.TextLog(f"{name}: {f_hz:.2f} Hz, tip amplitude {amplitude_m * 1e3:.0f} mm"))
-            for phase in phases:
-                rec.set_time(TIMELINE, sequence=frame)
-                data = poses(model, article.qpos_eq + a * np.sin(phase) * shape)
-                bodies.record(data, sequence=frame)  # batched logger.log_data(data)
-                rec.log(f"{ROOT}/accelerometers", rr.Points3D(
-                    [data.site(s).xpos for s in ACCELEROMETERS], labels=list(ACCELEROMETERS),
-                    colors=[220, 20, 60], radii=0.012))
-                rec.log(f"/modes/{name}/frequency_hz", rr.Scalars(f_hz))
-                frame += 1
+            frame = animate(rec, bodies, article, mode_scale(article, shape, amplitude_m) * shape, frame, phases,
+                            lambda entity=f"/modes/{name}/frequency_hz", f_hz=f_hz: rec.log(entity, rr.Scalars(f_hz)))
         bodies.flush()
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        tmp.unlink(missing_ok=True)
-        raise
     return path
