@@ -1,10 +1,13 @@
 """H-infinity designs: mixed sensitivity (MS, InvSens) and H-infinity on the modal LFT (HinfLFT).
 
 Generalised plants are assembled from matrices with the plant's states first and solved with
-``control.hinfsyn`` (slycot SB10AD: optimal gamma by bisection). The washout s/(s+1) (and, for
-HinfLFT, the roll-off) are added to the synthesised controller, as in the thesis ("washout and
-roll-off were added to the design"): synthesis on the washed-out plant could not reach gamma < 1,
-since the washout pins S to I at DC whatever the controller does.
+slycot's SB10FD at a given gamma (``suboptimal``); the optimal gamma is found by bisection
+(``gamma_optimal``) and the central controller taken 5 % above it. The mixed-sensitivity designs
+include the washout s/(s+1) in the design plant; HinfLFT adds the washout and its roll-off to the
+synthesised controller (the thesis: "washout and roll-off were added to the design").
+
+With P(0) = 0 and a strictly proper loop, S = I at DC and at high frequency, so the mixed
+sensitivity gamma cannot fall below |W0| there: 0.65 with the thesis's W0.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ import control
 import numpy as np
 
 from controllers import DesignError
-from controllers.statespace import input_filter, is_stable, lower_lft, output_filter, parts
+from rig.statespace import is_stable, lower_lft, output_filter, parts
 from controllers.lqg import measurement_noise_in_s2, wrap
 from controllers.weights import diagonal, ms_weights, rolloff as rolloff_tf, washout
 from rig.modal_model import CONTROL_INPUTS, DISTURBANCE_INPUTS, ModalModel
@@ -106,22 +109,19 @@ def mixed_sensitivity_plant(P: control.StateSpace, W0, W2) -> control.StateSpace
     return control.ss(A, B, C, D)
 
 
-def mixed_sensitivity(model: ModalModel, W0=None, W2=None, name: str = "MS", gamma: float | None = None,
-                      washout_in_design: bool = True) -> tuple[control.StateSpace, float]:
-    """min || [S W0; W2 K S W0] ||_inf on the model's control channels; returns (K with washout, gamma)."""
+def mixed_sensitivity(model: ModalModel, W0=None, W2=None, name: str = "MS",
+                      gamma: float | None = None) -> tuple[control.StateSpace, float]:
+    """min || [S W0; W2 K S W0] ||_inf on the washed-out plant W_o P (control channels);
+    returns (K_bar W_o, the gamma its central controller certifies)."""
     w = ms_weights()
     W0 = w["W0"] if W0 is None else W0
     W2 = w["W2"] if W2 is None else W2
     _check_proper(name, W0=W0, W2=W2)
-    P = model.ss(CONTROL_INPUTS)
-    if washout_in_design:
-        P = output_filter(P, diagonal(washout(), P.noutputs))
+    P = output_filter(model.ss(CONTROL_INPUTS), diagonal(washout(), 4))
     W0s = W0 if isinstance(W0, control.StateSpace) and W0.ninputs == P.noutputs else diagonal(W0, P.noutputs)
     W2s = diagonal(W2, P.ninputs)
     G = mixed_sensitivity_plant(P, W0s, W2s)
     K_bar, g = _synthesise(name, G, P.noutputs, P.ninputs, gamma)
-    if washout_in_design:
-        return input_filter(K_bar, diagonal(washout(), K_bar.ninputs)), g
     return wrap(K_bar, None), g
 
 

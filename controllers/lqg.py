@@ -23,7 +23,7 @@ import control
 import numpy as np
 
 from controllers import DesignError
-from controllers.statespace import input_filter, output_filter, parts
+from rig.statespace import input_filter, output_filter, parts
 from controllers.weights import diagonal, rolloff as rolloff_tf, washout
 from rig.modal_model import CONTROL_INPUTS, ModalModel
 from rig.reference import noise_covariance_v2

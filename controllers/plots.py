@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import control
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from controllers.statespace import freqresp, lower_lft  # noqa: E402
+from rig.statespace import freqresp, lower_lft  # noqa: E402
 from rig.plots import _save_atomic  # noqa: E402
 
 
@@ -49,8 +50,6 @@ def plot_closed_loop(path: Path, design, plants: dict, f_hz=F_HZ) -> Path:
     for label, model in plants.items():
         G = model.ss(DISTURBANCE_INPUTS + CONTROL_INPUTS)
         Gol = freqresp(G, w)[:, :, :2]
-        import control
-
         A, B, C, D = (np.asarray(m) for m in (G.A, G.B, G.C, G.D))
         plant = control.ss(A, B, np.vstack([C, C]), np.vstack([D, D]))
         cl = lower_lft(plant, 2, 4, design.K)

@@ -27,7 +27,7 @@ import control
 import numpy as np
 
 from controllers import DesignError, hinf, lqg
-from controllers.statespace import c2d, closed_loop_A, is_stable, parts
+from rig.statespace import c2d, closed_loop_A, is_stable, parts
 from controllers.weights import lqg_2mode_weights
 from rig import daq, lft
 from rig.modal_model import CONTROL_INPUTS, MODE_SETS, ModalModel
@@ -124,11 +124,3 @@ def design(name: str, model: ModalModel) -> Design:
         d = Design(name, r, K, m, gamma=g, notes=f"performance weight {perf:.3g} (1/(in/s^2))")
     return _check_stable(d)
 
-
-def design_all(model: ModalModel, names=NAMES, progress=None) -> list[Design]:
-    out = []
-    for n in names:
-        out.append(design(n, model))
-        if progress:
-            progress(n)
-    return out

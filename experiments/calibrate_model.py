@@ -12,7 +12,6 @@ the nominal MJCF (models/ironbird/) are regenerated. Takes tens of minutes on tw
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from pathlib import Path
 

@@ -27,7 +27,7 @@ import numpy as np
 from tqdm import tqdm
 
 from controllers import DesignError, suite
-from controllers.statespace import is_stable, min_damping
+from rig.statespace import is_stable, min_damping
 from rig.io import atomic_write_text
 from rig.modal_model import SOURCES, ModelError
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
@@ -80,17 +80,36 @@ def load_models(source: str, identified: Path | None, parameters, configurations
     return model, full, article
 
 
+def models_or_report(args: argparse.Namespace, prog: str):
+    """``load_models`` for a command's arguments, or None after printing why it cannot be built."""
+    try:
+        return load_models(args.model_source, args.identified, args.parameters, args.configurations)
+    except ModelError as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return None
+
+
+def design_or_report(name: str, model, prog: str):
+    """(the named design, "") or (None, its cause) after printing the cause: the commands go on
+    with the other designs."""
+    try:
+        return suite.design(name, model), ""
+    except (DesignError, ModelError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return None, str(exc)
+
+
 def model_analysis(model) -> tuple[str, dict]:
     """Markdown on the 2-, 4-, 6-mode models: ranks, Hankel singular values, 12 -> 8 truncation."""
-    from controllers.statespace import freqresp
+    from rig.statespace import freqresp
     from rig import modal_model as mm
 
-    rows, hsv = [], {}
+    rows, hsv, systems = [], {}, {}
     for r in (2, 4, 6):
         names = [n for n in mm.MODE_SETS[r] if n in model.names]
         if len(names) < r:
             continue
-        sys_r = model.select(names).ss(mm.CONTROL_INPUTS)
+        sys_r = systems[r] = model.select(names).ss(mm.CONTROL_INPUTS)
         ranks = mm.controllability_observability(sys_r)
         s = mm.hankel_singular_values(sys_r)
         hsv[f"{r}-mode"] = s
@@ -98,12 +117,11 @@ def model_analysis(model) -> tuple[str, dict]:
                      " ".join(f"{v:.3g}" for v in s)))
     text = "## Design models\n\n" + markdown(("model", "states", "controllability rank", "observability rank",
                                               "Hankel singular values ((in/s^2)/N)"), rows)
-    if "6-mode" in hsv:
-        full6 = model.select([n for n in mm.MODE_SETS[6]]).ss(mm.CONTROL_INPUTS)
-        red = mm.balanced_truncation(full6, 8)
+    if 6 in systems:
         w = 2 * np.pi * np.logspace(0, np.log10(60), 400)
-        e = np.max(np.linalg.svd(freqresp(full6, w) - freqresp(red, w), compute_uv=False)[:, 0])
-        g = np.max(np.linalg.svd(freqresp(full6, w), compute_uv=False)[:, 0])
+        H6 = freqresp(systems[6], w)
+        e = np.max(np.linalg.svd(H6 - freqresp(mm.balanced_truncation(systems[6], 8), w), compute_uv=False)[:, 0])
+        g = np.max(np.linalg.svd(H6, compute_uv=False)[:, 0])
         text += (f"\nBalanced truncation of the 6-mode model from 12 to 8 states: largest error "
                  f"{e:.3g} (in/s^2)/N over 1-60 Hz, {100 * e / g:.1f} % of the model's peak gain.\n")
     return text, hsv
@@ -111,22 +129,19 @@ def model_analysis(model) -> tuple[str, dict]:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
-        model, full, _ = load_models(args.model_source, args.identified, args.parameters, args.configurations)
-    except ModelError as exc:
-        print(f"ironbird design: {exc}", file=sys.stderr)
+    models = models_or_report(args, "ironbird design")
+    if models is None:
         return 2
+    model, full, _ = models
     from rig import robustness
 
     args.out.mkdir(parents=True, exist_ok=True)
     rows, failed = [], []
     for name in tqdm(args.controllers, desc="designs", unit="controller"):
-        try:
-            d = suite.design(name, model)
-        except (DesignError, ModelError) as exc:
+        d, cause = design_or_report(name, model, "ironbird design")
+        if d is None:
             failed.append(name)
-            rows.append((name, suite.MODES[name], "", "", "", "", False, False, False, "", f"failed: {exc}"))
-            print(f"ironbird design: {exc}", file=sys.stderr)
+            rows.append((name, suite.MODES[name], "", "", "", "", False, False, False, "", f"failed: {cause}"))
             continue
         dc = d.discrete()
         dc.save(args.out / f"{name}.npz")

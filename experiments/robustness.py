@@ -28,11 +28,11 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from controllers import DesignError, suite
-from experiments.design import controller_list, load_models
+from controllers import suite
+from experiments.design import controller_list, design_or_report, models_or_report
 from rig import lft, robustness
 from rig.io import atomic_write_text
-from rig.modal_model import SOURCES, ModelError
+from rig.modal_model import SOURCES
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
 from rig.reference import CONFIG_IDS
 from rig.tables import markdown, write_csv
@@ -109,20 +109,17 @@ def main(argv: list[str] | None = None) -> int:
     if not args.rig_seconds > 2:
         print(f"ironbird robustness: --rig-seconds {args.rig_seconds} must exceed 2 s (growth compares the first and last second)", file=sys.stderr)
         return 2
-    try:
-        model, full, _ = load_models(args.model_source, args.identified, args.parameters, args.configurations)
-    except ModelError as exc:
-        print(f"ironbird robustness: {exc}", file=sys.stderr)
+    models = models_or_report(args, "ironbird robustness")
+    if models is None:
         return 2
+    model, full, _ = models
     args.out.mkdir(parents=True, exist_ok=True)
     rows, designs, margins, failed = [], [], {}, []
     mus = {}
     for name in tqdm(args.controllers, desc="robustness", unit="controller"):
-        try:
-            d = suite.design(name, model)
-        except (DesignError, ModelError) as exc:
+        d, _ = design_or_report(name, model, "ironbird robustness")
+        if d is None:
             failed.append(name)
-            print(f"ironbird robustness: {exc}", file=sys.stderr)
             continue
         designs.append(d)
         row, mg = analyse(d, d.model, "design")

@@ -28,7 +28,6 @@ import control
 import mujoco
 import numpy as np
 
-from rig import linear
 from rig.article import ACCELEROMETERS, STINGERS, ArticleModel
 from rig.reference import MODE_NAMES, damping_ratios, fe_frequencies_hz
 
@@ -191,10 +190,6 @@ def fe_thesis_model(article: ArticleModel, modes=None) -> ModalModel:
     f = fe_frequencies_hz(article.config.id)
     z = damping_ratios()
     return replace(base, frequencies_hz=f, damping_matrix=np.diag(2 * z * 2 * np.pi * f), source="fe-thesis")
-
-
-def full_state_space(model: ModalModel, inputs=CONTROL_INPUTS) -> control.StateSpace:
-    return model.ss(inputs)
 
 
 def controllability_observability(sys: control.StateSpace, rtol: float = 1e-9) -> dict:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from controllers.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
+from rig.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
 from rig import lft
 from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
 
@@ -186,7 +186,7 @@ def rig_loop_A(plant: ModalModel, controller, delay_samples: int = 1, sensor_ban
 
     ``controller`` is a ``rig.runner.DiscreteController``. Spectral radius < 1: stable.
     """
-    from controllers.statespace import c2d
+    from rig.statespace import c2d
     from rig.accelerometers import BANDWIDTH_HZ
 
     dt = controller.dt
@@ -205,7 +205,8 @@ def rig_loop_A(plant: ModalModel, controller, delay_samples: int = 1, sensor_ban
         Sel[:, :nu] = np.eye(nu)  # u_applied = z_1
     # s[k] = a s_prev + (1 - a)(C x + D u_applied)
     s_row = np.hstack([(1 - a) * C, a * np.eye(ny), Z((ny, nk)), (1 - a) * D @ Sel])
-    c_row = np.hstack([Dk @ s_row[:, :nx], Dk @ s_row[:, nx:nx + ny], Ck, Dk @ s_row[:, nx + ny + nk:]])
+    c_row = Dk @ s_row  # c[k] = Ck xk + Dk s[k]
+    c_row[:, ik] += Ck
     M[ix, ix] = Ad
     M[ix, iz] = Bd @ Sel
     M[isx] = s_row

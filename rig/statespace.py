@@ -1,4 +1,4 @@
-"""State-space algebra shared by the designs and the robustness analysis.
+"""State-space algebra shared by the controller designs and the robustness analysis.
 
 Plain matrices in, ``control.StateSpace`` out, with the plant's states first in every
 series connection so that weights on the modal states keep their place.
@@ -80,7 +80,8 @@ def min_damping(A: np.ndarray, min_hz: float = 0.0) -> float:
 
 
 def freqresp(sys, omega: np.ndarray) -> np.ndarray:
-    """(n_w, ny, nu) complex frequency response at omega (rad/s), by a Hessenberg-free batched solve."""
+    """(n_w, ny, nu) complex frequency response at omega (rad/s): by eigendecomposition of A, or a
+    batched solve where A is too close to defective."""
     A, B, C, D = _empty_safe(*parts(sys))
     omega = np.asarray(omega, dtype=float)
     if A.shape[0] == 0:

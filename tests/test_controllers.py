@@ -7,7 +7,7 @@ import pytest
 from scipy.signal import butter, filtfilt
 
 from controllers import DesignError, hinf, lqg, suite
-from controllers.statespace import closed_loop_A, freqresp, is_stable
+from rig.statespace import freqresp, is_stable
 from rig import lft, modal, modal_model as mm, robustness
 from rig.reference import MODE_NAMES, fe_frequencies_hz
 
@@ -89,7 +89,7 @@ def test_every_design_stabilises_its_design_model(fe_designs):
 
 
 def test_lqg_raises_the_first_bending_damping(fe_designs):
-    from controllers.statespace import min_damping
+    from rig.statespace import min_damping
 
     A = fe_designs["LQG"].closed_loop_A()
     assert min_damping(A, 2.0) > 2 * 0.12  # the thesis aimed at about 4x on its own model
