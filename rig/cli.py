@@ -15,6 +15,8 @@ COMMANDS = {
     "identify": ("experiments.identify", "modal identification from chirp tests on the rig, scored against the survey"),
     "design": ("experiments.design", "the thesis's controller suite on a modal model, discretised at 500 Hz for the rig"),
     "robustness": ("experiments.robustness", "robustness of the controllers: multiplicative, modal-delta sweep, mu, disk margins"),
+    "campaign": ("experiments.campaign", "the closed-loop disturbance campaign: configurations x signals x loops, band H-inf norms"),
+    "montecarlo": ("experiments.montecarlo", "random sandbag configurations: distribution of band norms per controller"),
 }
 
 

@@ -55,18 +55,45 @@ def chirp(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", f
     return amplitude_v * _on_inputs(np.sin(2 * np.pi * (f0_hz * t + (f1_hz - f0_hz) * t ** 2 / (2 * T))), input)
 
 
-def sym_sine_burst(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", rate_hz: float = RATE_HZ, seed: int = 0) -> np.ndarray:
-    """Symmetric sine burst: both inputs d(t) = sin(sin(t) t), t in s (the thesis's signal)."""
+def burst_time_scale(duration_s: float, top_hz: float) -> float:
+    """Time scale a for which the sine burst's frequency envelope reaches ``top_hz`` (Hz) at the
+    end of ``duration_s`` (s).
+
+    The burst sin(sin(tau) tau), tau = a t, has instantaneous frequency a (sin tau + tau cos tau)
+    (rad/s), whose envelope a (1 + a t) grows linearly: in the thesis's own time scale (a = 1,
+    t in s) it takes 220 s to reach 35 Hz. Solving a (1 + a T) = 2 pi top_hz for a keeps the
+    thesis's waveform but fits the campaign's bands into a short run.
+    """
+    if not (np.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"burst duration {duration_s!r} s: must be positive")
+    if not (np.isfinite(top_hz) and top_hz > 0):
+        raise ValueError(f"burst top frequency {top_hz!r} Hz: must be positive")
+    w = 2 * np.pi * top_hz
+    return float((-1 + np.sqrt(1 + 4 * duration_s * w)) / (2 * duration_s))
+
+
+def _check_scale(time_scale: float) -> None:
+    if not (np.isfinite(time_scale) and time_scale > 0):
+        raise ValueError(f"burst time scale {time_scale!r}: must be a positive number (1 = the thesis's t in s)")
+
+
+def sym_sine_burst(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", time_scale: float = 1.0,
+                   rate_hz: float = RATE_HZ, seed: int = 0) -> np.ndarray:
+    """Symmetric sine burst: both inputs d(t) = sin(sin(tau) tau), tau = time_scale * t (t in s;
+    time_scale 1 is the thesis's signal, see ``burst_time_scale``)."""
     _both_only("sym-sine-burst", input)
-    t = times(duration_s, rate_hz)
-    return amplitude_v * _on_inputs(np.sin(np.sin(t) * t), "both")
+    _check_scale(time_scale)
+    tau = time_scale * times(duration_s, rate_hz)
+    return amplitude_v * _on_inputs(np.sin(np.sin(tau) * tau), "both")
 
 
-def asym_sine_burst(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", rate_hz: float = RATE_HZ, seed: int = 0) -> np.ndarray:
-    """Asymmetric sine burst: d1 = sin(sin(t) t), d2 = sin(sin(t) (t + pi)), t in s."""
+def asym_sine_burst(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", time_scale: float = 1.0,
+                    rate_hz: float = RATE_HZ, seed: int = 0) -> np.ndarray:
+    """Asymmetric sine burst: d1 = sin(sin(tau) tau), d2 = sin(sin(tau) (tau + pi)), tau = time_scale * t."""
     _both_only("asym-sine-burst", input)
-    t = times(duration_s, rate_hz)
-    return amplitude_v * np.column_stack([np.sin(np.sin(t) * t), np.sin(np.sin(t) * (t + np.pi))])
+    _check_scale(time_scale)
+    tau = time_scale * times(duration_s, rate_hz)
+    return amplitude_v * np.column_stack([np.sin(np.sin(tau) * tau), np.sin(np.sin(tau) * (tau + np.pi))])
 
 
 def white_noise(duration_s: float, amplitude_v: float = 1.0, *, input: str = "both", seed: int = 0,

@@ -1,0 +1,255 @@
+"""The dry-wind-tunnel campaign: every configuration x test signal x loop on the rig, band H-infinity norms.
+
+    ironbird campaign [--out DIR] [--configs all|N,M,...] [--controllers all|NAME,...|FILE.npz,...]
+                      [--signals all|sym-sine-burst,asym-sine-burst,white-noise] [--workers N | --scheduler ADDRESS]
+                      [--quick] [--model-source fe-thesis|analytic|identified] [--identified DIR]
+                      [--duration S] [--seed K] [--rerun off|save] [--plots on|off]
+
+For every sandbag configuration, test signal and loop (open loop ``OL`` and each controller,
+designed on the ``--model-source`` model of the nominal configuration, default ``fe-thesis`` as
+the thesis did; or .npz files from ``ironbird design``), one closed-loop disturbance test on the
+rig (tare, then ``--duration`` s of the signal on the gust pair), the disturbance-to-accelerometer
+response estimated and smoothed (rig/disturbance_gain.py) and its H-infinity norm in dB over
+2-6, 2-16 and 2-35 Hz. Writes
+
+    DIR/hinf_norms.csv          config,controller,signal,band,norm_db,status (dB re 1 (in/s^2)/V)
+    DIR/hinf_tables.md          per signal: rows configurations, column groups bands, columns loops
+    DIR/report.md               settings, tables, figures, aborted runs, timing
+    DIR/range_<signal>.png      range over configurations of each loop's sigma_max vs the open loop's
+    DIR/change_<signal>.png     % change of the dB gain vs open loop over frequency and configuration
+    DIR/controllers/<name>.npz  the loops as run
+    DIR/runs/<key>.h5, .json    every run's data and summary (.rrd with --rerun save)
+    DIR/campaign.json           the campaign's specification
+
+Runs are independent tasks on ``--workers`` processes (default: this machine's cores; 1 runs
+them in this process) or on a Dask cluster (``--scheduler tcp://host:port``). Results do not
+depend on the executor: each run's seed comes from its specification. A rerun with the same
+arguments reuses the completed runs (kill it any time); a folder of another specification is
+refused. ``--quick``: the nominal configuration only, 8 s runs (the README's first command).
+Exit status: 0 when every run completed (``ok`` or ``aborted`` by the interlock), 1 when a run
+failed or a design could not be made, 2 for input refused before any work.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+from tqdm import tqdm
+
+from experiments.common import config_list
+from rig import campaign, tasks
+from rig.modal_model import SOURCES
+from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
+
+DEFAULT_OUT = Path("results/campaign")
+HEADER = ("config", "controller", "signal", "band", "norm_db", "status")
+
+
+def signal_list(text: str) -> list[str]:
+    names = list(campaign.SIGNALS) if text == "all" else [t.strip() for t in text.split(",") if t.strip()]
+    for n in names:
+        if n not in campaign.SIGNALS:
+            raise argparse.ArgumentTypeError(f"--signals {text!r}: unknown signal {n!r} (expected {', '.join(campaign.SIGNALS)} or 'all')")
+    if len(set(names)) != len(names) or not names:
+        raise argparse.ArgumentTypeError(f"--signals {text!r}: give each signal once")
+    return names
+
+
+def loop_list(text: str) -> list[str]:
+    """'all', suite names and/or .npz files; checked for existence later (with the suite)."""
+    from controllers import suite
+
+    if text == "none":
+        return []
+    items = list(suite.NAMES) if text == "all" else [t.strip() for t in text.split(",") if t.strip()]
+    for n in items:
+        if n not in suite.NAMES and not n.endswith(".npz"):
+            raise argparse.ArgumentTypeError(f"--controllers {text!r}: {n!r} is neither a controller of the suite "
+                                             f"({', '.join(suite.NAMES)}) nor an .npz file")
+    if len(set(items)) != len(items):
+        raise argparse.ArgumentTypeError(f"--controllers {text!r}: give each controller once")
+    return items
+
+
+def add_loop_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--controllers", type=loop_list, default=None, help="'all' (default), suite names and/or .npz files; 'none' for open loop only")
+    p.add_argument("--model-source", choices=SOURCES, default="fe-thesis", help="design model of the suite's controllers (default fe-thesis)")
+    p.add_argument("--identified", type=Path, default=None, help="folder of an `ironbird identify` run (--model-source identified)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores; 1: in this process)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port) instead of local workers")
+    p.add_argument("--seed", type=int, default=0, help="base seed (default 0); each run's seed derives from it and its specification")
+    p.add_argument("--hardware-seed", type=int, default=0, help="which actuator units the rig has (default 0)")
+    p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
+    p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ironbird campaign", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"results folder (default {DEFAULT_OUT})")
+    p.add_argument("--configs", type=config_list, default=None, help="'all' (default) or a comma list of 0-6")
+    p.add_argument("--signals", type=signal_list, default=list(campaign.SIGNALS), help="'all' (default) or a comma list")
+    p.add_argument("--quick", action="store_true", help="nominal configuration only, 8 s runs")
+    p.add_argument("--duration", type=float, default=None, help=f"test length after the tare (s; default {campaign.DURATION_S:g}, --quick {campaign.QUICK_DURATION_S:g})")
+    p.add_argument("--rerun", choices=("off", "save"), default="off", help="save a Rerun recording of every run (default off)")
+    p.add_argument("--plots", choices=("on", "off"), default="on")
+    add_loop_arguments(p)
+    return p
+
+
+class Refused(ValueError):
+    """Input refused before any run (exit status 2)."""
+
+
+def check_executor(args) -> object | None:
+    """Refuse bad --workers / --scheduler at once; returns a connected Client or None."""
+    if args.scheduler is not None and args.workers is not None:
+        raise Refused("give --workers or --scheduler, not both")
+    if args.scheduler is None:
+        args.workers = tasks.check_workers(tasks.default_workers() if args.workers is None else args.workers)
+        return None
+    try:
+        return tasks.connect(args.scheduler)
+    except tasks.SchedulerError as exc:
+        raise Refused(str(exc)) from None
+
+
+def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str]]:
+    """[(name, DiscreteController or None for OL)], [failed designs with causes]; saved to out/controllers."""
+    from controllers import suite
+    from experiments.design import ModelError, design_or_report, load_models
+    from rig.runner import DiscreteController, RigInputError, check_controller
+
+    items = list(suite.NAMES) if args.controllers is None else args.controllers
+    loops: list[tuple[str, object]] = [(campaign.OPEN_LOOP, None)]
+    for item in (i for i in items if i.endswith(".npz")):  # files first: a bad one is refused before designing
+        try:
+            c = DiscreteController.load(item)
+            check_controller(c)
+        except (RigInputError, ValueError) as exc:
+            raise Refused(f"--controllers: {exc}") from None
+        loops.append((c.name, c))
+    failed, names = [], [i for i in items if not i.endswith(".npz")]
+    if names:
+        try:
+            model = load_models(args.model_source, args.identified, args.parameters, args.configurations)[0]
+        except (ModelError, ValueError, OSError) as exc:
+            raise Refused(f"--model-source {args.model_source}: {exc}") from None
+        for name in tqdm(names, desc="designs", unit="controller", leave=False):
+            d, cause = design_or_report(name, model, "ironbird campaign")
+            if d is None:
+                failed.append(f"{name}: {cause}")
+                continue
+            loops.append((name, d.discrete()))
+    seen = [n for n, _ in loops]
+    dup = sorted({n for n in seen if seen.count(n) > 1})
+    if dup:
+        raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
+    for name, c in loops[1:]:
+        c.save(out / "controllers" / f"{name}.npz")
+    return loops, failed
+
+
+def load_inputs(args):
+    from rig import configurations, params
+
+    try:
+        prm = params.load(args.parameters)
+        configs = configurations.load_all(prm, args.configurations)
+    except (ValueError, OSError) as exc:
+        raise Refused(str(exc)) from None
+    return prm, configs
+
+
+def run_all(specs_tasks: list[dict], store: campaign.Store, args, client, desc: str, article_for=None) -> tuple[list[dict], dict]:
+    """Run the tasks whose results are not stored yet; returns (summaries in task order, counts)."""
+    summaries: list[dict | None] = [store.load(t["spec"].key) for t in specs_tasks]
+    todo = [i for i, s in enumerate(summaries) if s is None]
+    counts = {"reused": len(specs_tasks) - len(todo), "ran": 0}
+    t0 = time.perf_counter()
+    bar = tqdm(total=len(todo), desc=desc, unit="run")
+    stream = tasks.run_tasks(campaign.execute, [specs_tasks[i] for i in todo], workers=args.workers or 1,
+                             client=client, names=[specs_tasks[i]["spec"].key for i in todo])
+    for j, result in stream:
+        i = todo[j]
+        summaries[i] = store.save(result)
+        if getattr(args, "rerun", "off") == "save" and result["run"] is not None and article_for is not None:
+            from rig.live import record_run
+
+            key = result["summary"]["key"]
+            record_run(article_for(specs_tasks[i]), result["run"], store.runs / f"{key}.rrd", name=f"ironbird_{key}")
+        counts["ran"] += 1
+        bar.update(1)
+    bar.close()
+    counts["wall_s"] = time.perf_counter() - t0
+    return summaries, counts
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    prog = "ironbird campaign"
+    client = None
+    try:
+        if args.configs is None:
+            args.configs = [0] if args.quick else config_list("all")
+        duration = args.duration if args.duration is not None else (campaign.QUICK_DURATION_S if args.quick else campaign.DURATION_S)
+        settings = campaign.Settings(duration_s=duration, seed=args.seed, hardware_seed=args.hardware_seed)
+        prm, configs = load_inputs(args)
+        client = check_executor(args)
+        args.out.mkdir(parents=True, exist_ok=True)
+        loops, failed = prepare_loops(args, args.out)
+        tasks_ = []
+        for cid in args.configs:
+            for signal in args.signals:
+                for name, c in loops:
+                    spec = campaign.make_spec(configs[cid], name, c, signal, settings, prm)
+                    tasks_.append({"spec": spec, "params": prm, "controller": None if c is None else campaign.controller_arrays(c)})
+        manifest = {"kind": "campaign", "configs": args.configs, "signals": args.signals,
+                    "loops": {n: "" if c is None else campaign.digest(campaign.controller_arrays(c)) for n, c in loops},
+                    "model_source": args.model_source, "settings": asdict(settings),
+                    "parameters_digest": campaign.parameters_digest(prm),
+                    "configurations": {str(c): campaign.configuration_dict(configs[c]) for c in args.configs},
+                    "failed_designs": failed}
+        campaign.claim_folder(args.out, manifest, "campaign")
+    except (Refused, campaign.SpecMismatch, ValueError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        if client is not None:
+            client.close()
+        return 2
+    for f in failed:
+        print(f"{prog}: design failed, left out: {f}", file=sys.stderr)
+
+    from rig import campaign_report
+    from rig.campaign import _article, configuration_from_dict
+
+    try:
+        summaries, counts = run_all(tasks_, campaign.Store(args.out), args, client, "campaign",
+                                    lambda t: _article(prm, configuration_from_dict(t["spec"].configuration)))
+    except KeyboardInterrupt:
+        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+        return 130
+    finally:
+        if client is not None:
+            client.close()
+    rows = campaign_report.norm_rows(summaries)
+    from rig.tables import write_csv
+
+    write_csv(args.out / "hinf_norms.csv", HEADER, rows)
+    executor = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} worker process(es)"
+    campaign_report.write_report(args.out, summaries, [n for n, _ in loops], args.configs, args.signals, settings,
+                                 counts=counts, executor=executor, model_source=args.model_source,
+                                 failed_designs=failed, plots=args.plots == "on")
+    bad = [s for s in summaries if s["status"].startswith("failed")]
+    aborted = sum(1 for s in summaries if s["status"].startswith("aborted"))
+    print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran in {counts['wall_s']:.1f} s, {counts['reused']} reused), "
+          f"{aborted} aborted by the interlock, {len(bad)} failed; wrote hinf_norms.csv, hinf_tables.md, report.md to {args.out}")
+    for s in bad:
+        print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
+    return 1 if (bad or failed) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

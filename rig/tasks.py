@@ -1,0 +1,96 @@
+"""Independent tasks on worker processes: in this process, a local Dask cluster, or a remote one.
+
+``run_tasks(fn, payloads, workers=..., scheduler=...)`` yields ``(index, result)`` as tasks
+finish, in completion order. One worker and no scheduler runs the tasks here, one after the
+other (no processes to start; an exception propagates at once). Several workers start a
+``dask.distributed.LocalCluster`` of single-threaded worker processes on the loopback address;
+a scheduler address (``tcp://host:port``) connects to a running Dask cluster instead, which is
+how a campaign goes to an HPC queue (dask-jobqueue) or Kubernetes (dask-kubernetes): they start
+the scheduler and workers, this module only submits. A lost worker's tasks are rerun by Dask on
+another worker. ``fn`` must be importable by the workers (a module-level function of an
+installed package), and results must not depend on which process computes them.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import re
+from typing import Callable, Iterator, Sequence
+
+CONNECT_TIMEOUT_S = 10.0
+_ADDRESS = re.compile(r"^(tcp|tls|ws|wss)://[^\s/:]+:\d+$")
+
+
+class SchedulerError(RuntimeError):
+    """The Dask scheduler cannot be reached or the address is malformed."""
+
+
+def default_workers() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+
+
+def check_workers(workers: int) -> int:
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise ValueError(f"--workers {workers!r}: expected a positive number of worker processes")
+    return int(workers)
+
+
+def check_address(address: str) -> str:
+    if not _ADDRESS.match(address or ""):
+        raise SchedulerError(f"--scheduler {address!r}: expected a Dask scheduler address such as tcp://10.0.0.5:8786")
+    return address
+
+
+def connect(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
+    """A ``dask.distributed.Client`` on ``address``, or SchedulerError within ``timeout_s``."""
+    from dask.distributed import Client
+
+    check_address(address)
+    try:
+        return Client(address, timeout=f"{timeout_s}s", set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerError(f"Dask scheduler {address} not reachable within {timeout_s:g} s: {exc}") from None
+
+
+def local_cluster(workers: int):
+    """A LocalCluster of ``workers`` single-threaded processes on 127.0.0.1 and its Client."""
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return cluster, Client(cluster, set_as_default=False)
+
+
+def run_tasks(fn: Callable, payloads: Sequence, *, workers: int = 1, scheduler: str | None = None,
+              client=None, names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
+    """Yield (index into ``payloads``, fn(payload)) as each task completes; see the module.
+
+    ``client``: an already connected Client (``connect``), used instead of ``scheduler`` and
+    left open for the caller to close."""
+    if not payloads:
+        return
+    if client is None and scheduler is None and workers == 1:
+        for i, p in enumerate(payloads):
+            yield i, fn(p)
+        return
+    from dask.distributed import as_completed
+
+    cluster, own = None, client is None
+    if client is not None:
+        pass
+    elif scheduler is not None:
+        client = connect(scheduler)
+    else:
+        cluster, client = local_cluster(workers)
+    try:
+        keys = [f"{fn.__name__}-{n}" for n in names] if names is not None else None
+        futures = client.map(fn, list(payloads), key=keys, pure=False) if keys else client.map(fn, list(payloads), pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for fut in as_completed(futures, loop=client.loop):
+            yield index[fut.key], fut.result()
+    finally:
+        if own:
+            client.close()
+        if cluster is not None:
+            cluster.close()
