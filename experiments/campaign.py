@@ -117,8 +117,9 @@ def check_executor(args) -> object | None:
         raise Refused(str(exc)) from None
 
 
-def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str]]:
-    """[(name, DiscreteController or None for OL)], [failed designs with causes]; saved to out/controllers."""
+def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str], dict]:
+    """[(name, DiscreteController or None for OL)], [failed designs with causes], {name: Design}
+    of the suite's controllers; the loops are saved to out/controllers."""
     from controllers import suite
     from experiments.design import ModelError, design_or_report, load_models
     from rig.runner import DiscreteController, RigInputError, check_controller
@@ -132,7 +133,7 @@ def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str]]
         except (RigInputError, ValueError) as exc:
             raise Refused(f"--controllers: {exc}") from None
         loops.append((c.name, c))
-    failed, names = [], [i for i in items if not i.endswith(".npz")]
+    failed, designs, names = [], {}, [i for i in items if not i.endswith(".npz")]
     if names:
         try:
             model = load_models(args.model_source, args.identified, args.parameters, args.configurations)[0]
@@ -143,6 +144,7 @@ def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str]]
             if d is None:
                 failed.append(f"{name}: {cause}")
                 continue
+            designs[name] = d
             loops.append((name, d.discrete()))
     seen = [n for n, _ in loops]
     dup = sorted({n for n in seen if seen.count(n) > 1})
@@ -150,7 +152,7 @@ def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str]]
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
     for name, c in loops[1:]:
         c.save(out / "controllers" / f"{name}.npz")
-    return loops, failed
+    return loops, failed, designs
 
 
 def load_inputs(args):
@@ -200,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
         prm, configs = load_inputs(args)
         client = check_executor(args)
         args.out.mkdir(parents=True, exist_ok=True)
-        loops, failed = prepare_loops(args, args.out)
+        loops, failed, _ = prepare_loops(args, args.out)
         tasks_ = []
         for cid in args.configs:
             for signal in args.signals:

@@ -38,10 +38,12 @@ from rig.params import Parameters
 SIGNALS = ("sym-sine-burst", "asym-sine-burst", "white-noise")
 OPEN_LOOP = "OL"
 BURSTS = ("sym-sine-burst", "asym-sine-burst")
-# Drive levels: the open loop's peak acceleration stays about half the ADXL203's 1.7 g range at
-# the sine bursts' resonance crossings (1.5 V: 300 in/s^2 on configuration 0; 3 V trips the
-# interlock) and the white noise's 4-sigma peaks do too (1 V rms).
-AMPLITUDE_V = {"sym-sine-burst": 1.5, "asym-sine-burst": 1.5, "white-noise": 1.0}
+# Drive levels: the open loop stays inside the rig's limits in every configuration. At 1 V the
+# bursts' resonance crossings peak near 210 in/s^2 (a third of the ADXL203's 1.7 g) and the
+# asymmetric burst's slow start moves the armatures 2.8 mm; at 1.5 V configuration 2 trips the
+# interlock (armatures reach their end stops, whose impacts saturate the accelerometers). White
+# noise at 1 V rms peaks near 310 in/s^2.
+AMPLITUDE_V = {"sym-sine-burst": 1.0, "asym-sine-burst": 1.0, "white-noise": 1.0}
 DURATION_S = 12.0
 QUICK_DURATION_S = 8.0
 BURST_TOP_HZ = 40.0  # the bursts' frequency envelope reaches this at the end of the run
@@ -166,6 +168,14 @@ def _article(params: Parameters, config: Configuration):
     return _ARTICLES[key]
 
 
+def table_frequencies(article) -> dict[str, float]:
+    """The article's table modes (Hz) by name, from its normal modes (linear survey)."""
+    from rig import modal, modal_model
+
+    f = modal_model.analytic_model(article, modal.normal_modes(article.model, article.qpos_eq))
+    return {n: float(x) for n, x in zip(f.names, f.frequencies_hz)}
+
+
 def execute(task: dict) -> dict:
     """Run one task {spec, params, controller (arrays or None)}; returns {summary, run}.
 
@@ -176,7 +186,7 @@ def execute(task: dict) -> dict:
 
     spec: RunSpec = task["spec"]
     t0 = time.perf_counter()
-    run = None
+    run, extra = None, {}
     try:
         settings = Settings(**spec.settings)
         config = configuration_from_dict(spec.configuration)
@@ -197,12 +207,15 @@ def execute(task: dict) -> dict:
             norms = g.band_norms_db()
             g = g.below()
             curve = {"f_hz": g.f_hz.tolist(), "sigma_db": g.sigma_db.tolist(), "rank": g.rank.tolist()}
+        if task.get("modal_frequencies"):
+            extra["table_frequencies_hz"] = table_frequencies(article)
     except Exception as exc:  # noqa: BLE001 - reported per run, the campaign goes on
         status, norms, curve = f"failed: {type(exc).__name__}: {exc}", {b: float("nan") for b in disturbance_gain.BANDS_HZ}, None
         task = dict(task, traceback=traceback.format_exc())
     summary = {"key": spec.key, "spec": asdict(spec), "status": status, "norms_db": norms, "curve": curve,
                "seed": spec.seed, "wall_s": time.perf_counter() - t0,
                "simulated_s": (run.n + int(run.metadata.get("tare_s", 0) * run.sample_rate_hz)) / run.sample_rate_hz if run else 0.0}
+    summary.update(extra)
     if "traceback" in task:
         summary["traceback"] = task["traceback"]
     return {"summary": summary, "run": run}

@@ -16,6 +16,7 @@ COMMANDS = {
     "design": ("experiments.design", "the thesis's controller suite on a modal model, discretised at 500 Hz for the rig"),
     "robustness": ("experiments.robustness", "robustness of the controllers: multiplicative, modal-delta sweep, mu, disk margins"),
     "campaign": ("experiments.campaign", "the closed-loop disturbance campaign: configurations x signals x loops, band H-inf norms"),
+    "bench-campaign": ("experiments.bench_campaign", "benchmark: the campaign on 1 worker vs several, Monte Carlo throughput"),
     "montecarlo": ("experiments.montecarlo", "random sandbag configurations: distribution of band norms per controller"),
 }
 

@@ -14,6 +14,8 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from rig.params import Parameters
 from rig.paths import DEFAULT_CONFIGURATIONS
 
@@ -147,3 +149,43 @@ def to_toml(configs: dict[int, Configuration]) -> str:
             ]
         lines.append("")
     return "\n".join(lines)
+
+
+def sandbag_ranges(configs: dict[int, Configuration]) -> dict[str, tuple[float, float]]:
+    """(min, max) over the configurations' sandbags of span (m), chord fraction and mass (kg);
+    the mass range starts at 0, the nominal article's."""
+    bags = [b for c in configs.values() for b in c.sandbags]
+    if not bags:
+        raise ConfigurationError("no configuration carries a sandbag: there is no range to draw from")
+    rng = lambda attr: (min(getattr(b, attr) for b in bags), max(getattr(b, attr) for b in bags))  # noqa: E731
+    return {"span": rng("span"), "chord_fraction": rng("chord_fraction"), "mass": (0.0, rng("mass")[1])}
+
+
+MIN_DRAWN_KG = 0.05  # a drawn bag lighter than this is left off (the wing stays bare)
+
+
+def random_configurations(configs: dict[int, Configuration], params: Parameters, n: int, seed: int,
+                          first_id: int = 1000) -> list[Configuration]:
+    """``n`` sandbag configurations drawn uniformly within ``sandbag_ranges`` (one bag per wing,
+    span, chord fraction and mass independent), ids first_id, first_id + 1, ...; a draw that
+    does not fit on the wing (footprint over an edge) is drawn again. Reproducible from ``seed``."""
+    if int(n) != n or n < 1:
+        raise ConfigurationError(f"number of draws {n!r}: expected a positive integer")
+    ranges = sandbag_ranges(configs)
+    rng = np.random.default_rng(seed)
+    out: list[Configuration] = []
+    while len(out) < n:
+        k = first_id + len(out)
+        bags = []
+        for wing in WINGS:
+            span, chord, mass = (float(rng.uniform(*ranges[a])) for a in ("span", "chord_fraction", "mass"))
+            if mass >= MIN_DRAWN_KG:
+                bags.append(Sandbag(wing, round(span, 4), round(chord, 4), round(mass, 4)))
+        desc = "; ".join(f"{b.mass / 0.45359237:.1f} lb {b.wing} at {b.span:.2f} m, chord {b.chord_fraction:.2f}" for b in bags) or "no added mass"
+        config = Configuration(k, f"mc{len(out)}", tuple(bags), desc)
+        try:
+            validate(config, params, f"random draw {len(out)} (seed {seed})")
+        except ConfigurationError:
+            continue
+        out.append(config)
+    return out

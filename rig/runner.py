@@ -1,7 +1,7 @@
 """The rig's 500 Hz DAQ loop: drive volts out, accelerometer, force-gauge and encoder volts in.
 
 One sample k covers physics time [t_k, t_k+1), t_k = k / 500 s, split into the article's physics
-substeps (0.5 ms -> 4 substeps). At the start of each sample the loop
+substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of each sample the loop
 
 1. reads the sensors (ADXL203 accelerometers through the DAQ's 16-bit converter, converted to
    in/s^2 by the accelerometer calibration after the tare; force gauges; encoders),
@@ -17,8 +17,8 @@ disturbance input 1 is gust_left, 2 is gust_right; control output 1 is aileron_l
 aileron_right. Accelerometers 1-4: LE left, TE left, LE right, TE right.
 
 Sensor timing: MuJoCo evaluates sensors inside mj_step before integrating, so the values read at
-t_k belong to the state of the last substep's start, t_k - 0.5 ms (with the force of sample
-k-1): a 0.5 ms sensor lag, the same in the open- and closed-loop paths. Reading the state at t_k
+t_k belong to the state of the last substep's start, t_k - h (one physics step, 0.25 ms) (with the force of sample
+k-1): a one-step sensor lag, the same in the open- and closed-loop paths. Reading the state at t_k
 exactly would cost an extra mj_forward per sample.
 
 Each experiment starts with a tare: the article is held still (zero drive) for ``tare_s`` and the

@@ -1,0 +1,218 @@
+"""Monte Carlo over sandbag configurations: how often does each controller beat the open loop?
+
+    ironbird montecarlo --samples N [--out DIR] [--signal white-noise|sym-sine-burst|asym-sine-burst]
+                        [--controllers all|NAME,...|FILE.npz,...] [--draw-seed K] [--duration S]
+                        [--workers N | --scheduler ADDRESS] [--model-source ...] [--seed K]
+
+Draws N sandbag configurations uniformly within the ranges of the seven real ones (one bag per
+wing; span, chord position and mass each between the smallest and largest of the real bags,
+mass from 0; ``rig.configurations.random_configurations``, seeded by ``--draw-seed``), runs the
+open loop and each controller on each with one test signal (the campaign's run, so the same
+store, keys and resumption), and writes
+
+    DIR/montecarlo.csv          draw,controller,band,norm_db,improves_on_ol,fitted_delta,inside_predicted_margin,status
+    DIR/montecarlo_summary.csv  per controller and band: completed runs, mean/std/p5/p50/p95 of the norm (dB),
+                                fraction of draws improving on the open loop, the predicted delta interval and
+                                the fraction of draws inside it, fraction that stayed stable (not aborted)
+    DIR/draws.csv               the drawn configurations (mass in kg, span in m, chord fraction) and their
+                                table-mode frequencies (Hz)
+    DIR/montecarlo.md, DIR/montecarlo_<band>.png  report, norm distributions
+
+The predicted margins are the robustness analysis's modal-delta sweep (``rig.robustness``) on
+each controller's design model with the thesis's measured U; each draw's delta is fitted to its
+surveyed table-mode frequencies against the nominal configuration's (least squares).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from experiments.campaign import Refused, add_loop_arguments, check_executor, load_inputs, prepare_loops, run_all
+from rig import campaign
+from rig.disturbance_gain import BANDS_HZ
+from rig.io import atomic_write_text
+from rig.tables import markdown, write_csv
+
+DEFAULT_OUT = Path("results/montecarlo")
+HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status")
+SUMMARY_HEADER = ("controller", "band", "completed", "mean_db", "std_db", "p5_db", "p50_db", "p95_db", "fraction_improves_on_ol",
+                  "predicted_delta_min", "predicted_delta_max", "fraction_inside_predicted", "fraction_not_aborted")
+
+
+def positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--samples {text!r}: not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"--samples {n}: need at least one draw")
+    return n
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ironbird montecarlo", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--samples", type=positive_int, required=True, help="number of random sandbag configurations")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"results folder (default {DEFAULT_OUT})")
+    p.add_argument("--signal", choices=campaign.SIGNALS, default="white-noise", help="test signal (default white-noise)")
+    p.add_argument("--draw-seed", type=int, default=0, help="seed of the configuration draws (default 0)")
+    p.add_argument("--duration", type=float, default=campaign.DURATION_S, help=f"test length after the tare (s, default {campaign.DURATION_S:g})")
+    p.add_argument("--plots", choices=("on", "off"), default="on")
+    add_loop_arguments(p)
+    return p
+
+
+def predicted_margins(designs: dict) -> dict[str, tuple[float, float, list[str]]]:
+    """{name: (delta_min, delta_max, mode names)}: the interval of modal delta the sweep admits."""
+    from rig import lft, robustness
+
+    out = {}
+    for name, d in designs.items():
+        mg = robustness.modal_sweep(d.model, d.K, lft.measured_U(d.model.names))
+        out[name] = (-mg.rs_minus, mg.rs_plus, list(d.model.names))
+    return out
+
+
+def _delta(freqs: dict, nominal: dict, names: list[str]) -> float:
+    from rig import lft, robustness
+
+    U = lft.measured_U(names)
+    keys = [n for n in names if n in U]
+    return robustness.fitted_delta(np.array([freqs[n] for n in keys]), np.array([nominal[n] for n in keys]), np.array([U[n] for n in keys]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    prog = "ironbird montecarlo"
+    client = None
+    try:
+        settings = campaign.Settings(duration_s=args.duration, seed=args.seed, hardware_seed=args.hardware_seed)
+        prm, configs = load_inputs(args)
+        from rig.configurations import random_configurations
+
+        draws = random_configurations(configs, prm, args.samples, args.draw_seed)
+        client = check_executor(args)
+        args.out.mkdir(parents=True, exist_ok=True)
+        loops, failed, designs = prepare_loops(args, args.out)
+        targets = [configs[0]] + draws  # the nominal article for the reference frequencies and norms
+        tasks_ = []
+        for cfg in targets:
+            for name, c in loops:
+                spec = campaign.make_spec(cfg, name, c, args.signal, settings, prm)
+                tasks_.append({"spec": spec, "params": prm, "controller": None if c is None else campaign.controller_arrays(c),
+                               "modal_frequencies": c is None})
+        manifest = {"kind": "montecarlo", "samples": args.samples, "draw_seed": args.draw_seed, "signal": args.signal,
+                    "loops": {n: "" if c is None else campaign.digest(campaign.controller_arrays(c)) for n, c in loops},
+                    "model_source": args.model_source, "settings": asdict(settings),
+                    "parameters_digest": campaign.parameters_digest(prm), "failed_designs": failed}
+        campaign.claim_folder(args.out, manifest, "montecarlo")
+    except (Refused, campaign.SpecMismatch, ValueError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        if client is not None:
+            client.close()
+        return 2
+    margins = predicted_margins(designs)
+    try:
+        summaries, counts = run_all(tasks_, campaign.Store(args.out), args, client, "montecarlo")
+    except KeyboardInterrupt:
+        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+        return 130
+    finally:
+        if client is not None:
+            client.close()
+
+    names = [n for n, _ in loops]
+    by = {(s["spec"]["configuration"]["id"], s["spec"]["loop"]): s for s in summaries}
+    nominal_f = by[(0, campaign.OPEN_LOOP)].get("table_frequencies_hz", {})
+    rows, draw_rows = [], []
+    for i, cfg in enumerate(draws):
+        ol = by[(cfg.id, campaign.OPEN_LOOP)]
+        freqs = ol.get("table_frequencies_hz", {})
+        bags = {b.wing: b for b in cfg.sandbags}
+        draw_rows.append([i] + [x for w in ("left", "right") for x in ((bags[w].mass, bags[w].span, bags[w].chord_fraction) if w in bags else (0.0, "", ""))]
+                         + [freqs.get(n, "") for n in sorted(nominal_f)])
+        for name in names:
+            s = by[(cfg.id, name)]
+            delta, inside = "", ""
+            if name in margins and freqs:
+                lo, hi, modes = margins[name]
+                delta = _delta(freqs, nominal_f, modes)
+                inside = bool(lo < delta < hi)
+            for band in BANDS_HZ:
+                v = s["norms_db"][band]
+                better = "" if name == campaign.OPEN_LOOP or not (s["status"] == "ok" and ol["status"] == "ok") else bool(v < ol["norms_db"][band])
+                rows.append((i, name, band, "" if not np.isfinite(v) else round(float(v), 3), better, delta, inside, s["status"]))
+    write_csv(args.out / "montecarlo.csv", HEADER, rows)
+    write_csv(args.out / "draws.csv", ["draw", "left_mass_kg", "left_span_m", "left_chord_fraction", "right_mass_kg", "right_span_m",
+                                       "right_chord_fraction"] + [f"{n}_hz" for n in sorted(nominal_f)], draw_rows)
+    summary = summarise(rows, names, margins)
+    write_csv(args.out / "montecarlo_summary.csv", SUMMARY_HEADER, summary)
+    rate = counts["ran"] / counts["wall_s"] * 60 if counts["ran"] else float("nan")
+    md = [f"# Monte Carlo over {args.samples} sandbag configurations ({args.signal})", "",
+          f"Draws uniform within the real configurations' sandbag ranges (draw seed {args.draw_seed}); "
+          f"{settings.duration_s:g} s runs; controllers designed on `{args.model_source}`. "
+          f"This invocation: {counts['ran']} runs in {counts['wall_s']:.1f} s ({rate:.1f} runs/min), {counts['reused']} reused.", "",
+          "Norms in dB re 1 (in/s^2)/V. Predicted delta interval: the modal sweep's stable interval on the design model "
+          "(measured U); inside: the draw's fitted delta lies in it.", "",
+          markdown(SUMMARY_HEADER, summary, digits=2)]
+    if args.plots == "on":
+        for band in BANDS_HZ:
+            p = plot_distribution(args.out / f"montecarlo_{band}.png", rows, names, band)
+            if p is not None:
+                md.append(f"\n![{band}]({p.name})")
+    if failed:
+        md += ["", "Designs that failed (left out):", ""] + [f"- {f}" for f in failed]
+    atomic_write_text(args.out / "montecarlo.md", "\n".join(md) + "\n")
+    print(markdown(SUMMARY_HEADER, summary, digits=2))
+    print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran at {rate:.1f} runs/min, {counts['reused']} reused); wrote montecarlo.csv to {args.out}")
+    bad = [s for s in summaries if s["status"].startswith("failed")]
+    for s in bad:
+        print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
+    return 1 if (bad or failed) else 0
+
+
+def summarise(rows, names, margins) -> list[list]:
+    out = []
+    for name in names:
+        for band in BANDS_HZ:
+            mine = [r for r in rows if r[1] == name and r[2] == band]
+            v = np.array([r[3] for r in mine if r[3] != ""], dtype=float)
+            better = [r[4] for r in mine if r[4] != ""]
+            inside = [r[6] for r in mine if r[6] != ""]
+            lo, hi = margins[name][:2] if name in margins else ("", "")
+            stats = [float(np.mean(v)), float(np.std(v)), *(float(np.percentile(v, q)) for q in (5, 50, 95))] if v.size else [""] * 5
+            out.append([name, band, int(v.size), *stats, float(np.mean(better)) if better else "",
+                        lo, hi, float(np.mean(inside)) if inside else "",
+                        float(np.mean([r[7] == "ok" for r in mine])) if mine else ""])
+    return out
+
+
+def plot_distribution(path: Path, rows, names, band: str) -> Path | None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rig.plots import _save_atomic
+
+    data = [(n, np.array([r[3] for r in rows if r[1] == n and r[2] == band and r[3] != ""], dtype=float)) for n in names]
+    data = [(n, v) for n, v in data if v.size]
+    if not data:
+        return None
+    fig, ax = plt.subplots(figsize=(1.1 * len(data) + 3, 4))
+    ax.boxplot([v for _, v in data], tick_labels=[n for n, _ in data], showmeans=True)
+    ax.set_ylabel(f"H-infinity norm {band} Hz (dB re 1 (in/s^2)/V)")
+    ax.set_title(f"Distribution over the draws, {band} Hz")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    _save_atomic(fig, Path(path))
+    plt.close(fig)
+    return Path(path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

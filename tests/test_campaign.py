@@ -1,0 +1,278 @@
+"""The disturbance campaign: estimator, run specifications, executors, resumption, bad input, Monte Carlo."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import signal as sps
+
+from rig import campaign, cli, configurations, disturbance_gain, signals
+
+SMALL = ["--configs", "0", "--signals", "white-noise", "--controllers", "LQGF", "--duration", "5", "--plots", "off"]
+
+
+def read_csv(path: Path) -> list[dict]:
+    with path.open() as fh:
+        return list(csv.DictReader(fh))
+
+
+# ---------------------------------------------------------------- the estimator
+
+def _two_mode_system(fs: float):
+    """A 2-input, 4-output sum of two resonances (4 Hz at 10 %, 12 Hz at 8 % damping, both wider
+    than the estimate's 0.24 Hz lines): discrete filters and the exact FRF on a frequency grid."""
+    modes = [(4.0, 0.10, np.array([[1.0, 0.6], [0.8, 0.5], [1.0, 0.6], [0.8, 0.5]])),
+             (12.0, 0.08, np.array([[0.5, -0.5], [0.3, -0.2], [-0.5, 0.5], [-0.3, 0.2]]))]
+    filters = []
+    for f0, z, G in modes:
+        w = 2 * np.pi * f0
+        b, a = sps.bilinear([w ** 2], [1, 2 * z * w, w ** 2], fs)
+        filters.append((b, a, G))
+
+    def respond(u):
+        return sum(sps.lfilter(b, a, u, axis=0) @ G.T for b, a, G in filters)
+
+    def exact(f_hz):
+        zz = np.exp(2j * np.pi * f_hz / fs)
+        H = sum((np.polyval(b, zz) / np.polyval(a, zz))[:, None, None] * G for b, a, G in filters)
+        return H
+
+    return respond, exact
+
+
+def test_white_noise_estimate_matches_the_true_sigma_max():
+    fs = 500.0
+    respond, exact = _two_mode_system(fs)
+    u = np.random.default_rng(1).standard_normal((60 * 500, 2))
+    y = respond(u) + 0.01 * np.random.default_rng(2).standard_normal((len(u), 4))
+    g = disturbance_gain.estimate(u, y, fs, smooth_bins=1)
+    sigma = np.linalg.svd(exact(g.f_hz), compute_uv=False)[:, 0]
+    k = (g.f_hz >= 2) & (g.f_hz <= 35)
+    assert np.all(g.rank[k] == 2)
+    err_db = 20 * np.log10(g.sigma[k] / sigma[k])
+    assert np.max(np.abs(err_db)) < 1.0, f"worst error {np.max(np.abs(err_db)):.2f} dB"
+    smoothed = disturbance_gain.estimate(u, y, fs)  # the campaign's 3-line moving average
+    for band, (lo, hi) in disturbance_gain.BANDS_HZ.items():
+        m = (g.f_hz >= lo) & (g.f_hz <= hi)
+        true_db = 20 * np.log10(sigma[m].max())
+        assert abs(g.norm_db(band) - true_db) < 1.0
+        # averaging over 0.73 Hz flattens the 0.8 Hz wide 4 Hz peak: lower, never higher
+        assert true_db - 4.0 < smoothed.norm_db(band) < true_db + 0.3
+
+
+def test_symmetric_drive_gives_the_symmetric_direction_only():
+    """One signal on both inputs: rank one, and sigma is the response per volt of the 2-norm of
+    the drive, |H [1, 1]| / sqrt 2."""
+    fs = 500.0
+    respond, exact = _two_mode_system(fs)
+    d = np.random.default_rng(3).standard_normal(60 * 500)
+    u = np.column_stack([d, d])
+    g = disturbance_gain.estimate(u, respond(u), fs, smooth_bins=1)
+    k = (g.f_hz >= 2) & (g.f_hz <= 35)
+    assert np.all(g.rank[k] == 1)
+    want = np.linalg.norm(exact(g.f_hz) @ np.ones(2), axis=1) / np.sqrt(2)
+    assert np.max(np.abs(20 * np.log10(g.sigma[k] / want[k]))) < 1.0
+
+
+def test_moving_average_keeps_levels_at_the_ends():
+    x = np.ones((10, 2, 2))
+    assert np.allclose(disturbance_gain.moving_average(x, 5), 1.0)
+    ramp = np.arange(7.0)
+    assert np.allclose(disturbance_gain.moving_average(ramp, 3)[1:-1], ramp[1:-1])
+    with pytest.raises(ValueError, match="odd positive"):
+        disturbance_gain.moving_average(ramp, 4)
+
+
+def test_burst_time_scale_puts_the_envelope_at_the_top_frequency():
+    a = signals.burst_time_scale(12.0, 40.0)
+    assert a * (1 + a * 12.0) == pytest.approx(2 * np.pi * 40.0)
+    v = signals.excitation("sym-sine-burst", 12.0, 1.5, time_scale=a)
+    tau = a * signals.times(12.0)
+    assert np.allclose(v[:, 0], 1.5 * np.sin(np.sin(tau) * tau)) and np.array_equal(v[:, 0], v[:, 1])
+    with pytest.raises(ValueError, match="time scale"):
+        signals.excitation("asym-sine-burst", 1.0, time_scale=0.0)
+
+
+# ---------------------------------------------------------------- specifications
+
+def test_run_keys_and_seeds_follow_the_specification(prm, configs):
+    s = campaign.Settings()
+    a = campaign.make_spec(configs[1], "OL", None, "white-noise", s, prm)
+    assert a.key == campaign.make_spec(configs[1], "OL", None, "white-noise", s, prm).key
+    other = campaign.make_spec(configs[1], "OL", None, "white-noise", replace(s, amplitude_v={**s.amplitude_v, "white-noise": 0.9}), prm)
+    assert other.key != a.key
+    assert campaign.make_spec(configs[2], "OL", None, "white-noise", s, prm).key != a.key
+    # every loop on one configuration and signal gets the same seed (common random numbers)
+    ctrl = campaign.make_spec(configs[1], "LQG", _gain_controller(0.0), "white-noise", s, prm)
+    assert ctrl.seed == a.seed and ctrl.key != a.key
+    assert campaign.make_spec(configs[1], "OL", None, "sym-sine-burst", s, prm).seed != a.seed
+    with pytest.raises(ValueError, match="unknown signal"):
+        campaign.make_spec(configs[1], "OL", None, "gust", s, prm)
+    with pytest.raises(ValueError, match="duration"):
+        campaign.Settings(duration_s=2.0)
+
+
+def test_random_configurations_are_reproducible_and_within_the_real_ranges(prm, configs):
+    a = configurations.random_configurations(configs, prm, 20, seed=7)
+    assert a == configurations.random_configurations(configs, prm, 20, seed=7)
+    assert a != configurations.random_configurations(configs, prm, 20, seed=8)
+    r = configurations.sandbag_ranges(configs)
+    for c in a:
+        for b in c.sandbags:
+            assert r["span"][0] - 1e-4 <= b.span <= r["span"][1] + 1e-4
+            assert r["chord_fraction"][0] - 1e-4 <= b.chord_fraction <= r["chord_fraction"][1] + 1e-4
+            assert configurations.MIN_DRAWN_KG <= b.mass <= r["mass"][1] + 1e-4
+    assert len({c.id for c in a}) == 20
+
+
+def _gain_controller(gain_n_per_in_s2: float):
+    from rig.runner import DiscreteController
+
+    return DiscreteController(np.zeros((1, 1)), np.zeros((1, 4)), np.zeros((2, 1)), gain_n_per_in_s2 * np.ones((2, 4)),
+                              0.002, name=f"gain{gain_n_per_in_s2:g}", output_unit="N")
+
+
+# ---------------------------------------------------------------- the command
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    assert cli.main(["campaign", "--out", str(out), "--workers", "1"] + SMALL) == 0
+    return out
+
+
+def test_campaign_writes_the_norm_table(serial):
+    rows = read_csv(serial / "hinf_norms.csv")
+    assert list(rows[0]) == ["config", "controller", "signal", "band", "norm_db", "status"]
+    assert {(r["controller"], r["band"]) for r in rows} == {(c, b) for c in ("OL", "LQGF") for b in ("2-6", "2-16", "2-35")}
+    assert all(r["status"] == "ok" and r["signal"] == "white-noise" for r in rows)
+    norms = {(r["controller"], r["band"]): float(r["norm_db"]) for r in rows}
+    # the widest band holds the others: its norm can only be larger
+    assert norms[("OL", "2-35")] >= norms[("OL", "2-16")] >= norms[("OL", "2-6")] > 0
+    md = (serial / "hinf_tables.md").read_text()
+    assert "2-6 Hz OL" in md and "2-35 Hz LQGF" in md and "dB re 1 (in/s^2)/V" in md
+    assert (serial / "controllers" / "LQGF.npz").exists()
+    h5 = sorted((serial / "runs").glob("*.h5"))
+    assert len(h5) == 2 and len(list((serial / "runs").glob("*.json"))) == 2
+    assert not list(serial.rglob("*.partial"))
+
+
+def test_rerun_reuses_every_completed_run(serial, capsys):
+    before = {p.name: p.stat().st_mtime_ns for p in (serial / "runs").glob("*.json")}
+    assert cli.main(["campaign", "--out", str(serial), "--workers", "1"] + SMALL) == 0
+    assert "0 ran" in capsys.readouterr().out
+    assert before == {p.name: p.stat().st_mtime_ns for p in (serial / "runs").glob("*.json")}
+
+
+def test_dask_cluster_gives_identical_tables(serial, tmp_path):
+    """A Dask cluster of two workers on the loopback address, reached through --scheduler."""
+    from rig.tasks import local_cluster
+
+    cluster, client = local_cluster(2)
+    try:
+        out = tmp_path / "dask"
+        assert cli.main(["campaign", "--out", str(out), "--scheduler", cluster.scheduler_address] + SMALL) == 0
+    finally:
+        client.close()
+        cluster.close()
+    assert (out / "hinf_norms.csv").read_text() == (serial / "hinf_norms.csv").read_text()
+
+
+def test_killed_campaign_resumes_with_only_the_missing_runs(tmp_path):
+    out = tmp_path / "killed"
+    args = [sys.executable, "-m", "experiments.campaign", "--out", str(out), "--workers", "1", "--configs", "0,1",
+            "--signals", "white-noise,sym-sine-burst", "--controllers", "none", "--duration", "5", "--plots", "off"]
+    root = Path(__file__).resolve().parent.parent
+    proc = subprocess.Popen(args, cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list((out / "runs").glob("*.json"))) < 1:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = {p.name: p.stat().st_mtime_ns for p in (out / "runs").glob("*.json")}
+    assert 1 <= len(done) < 4, f"{len(done)} runs were complete when the campaign was killed"
+    res = subprocess.run(args, cwd=root, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"{4 - len(done)} ran" in res.stdout and f"{len(done)} reused" in res.stdout
+    assert all((out / "runs" / n).stat().st_mtime_ns == t for n, t in done.items())
+    assert len(read_csv(out / "hinf_norms.csv")) == 4 * 3
+    assert not list(out.rglob("*.partial"))
+
+
+def test_an_aborted_run_is_recorded_and_the_campaign_goes_on(tmp_path):
+    """Positive acceleration feedback of 2 N per in/s^2 drives the article into the interlock."""
+    path = _gain_controller(2.0).save(tmp_path / "unstable.npz")
+    out = tmp_path / "abort"
+    assert cli.main(["campaign", "--out", str(out), "--workers", "1", "--configs", "0", "--signals", "white-noise",
+                     "--controllers", str(path), "--duration", "5", "--plots", "off"]) == 0
+    status = {r["controller"]: r["status"] for r in read_csv(out / "hinf_norms.csv")}
+    assert status["OL"] == "ok" and status["gain2"].startswith("aborted: ")
+    assert all(r["norm_db"] == "" for r in read_csv(out / "hinf_norms.csv") if r["controller"] == "gain2")
+    assert "Runs that did not complete" in (out / "report.md").read_text()
+
+
+# ---------------------------------------------------------------- bad input
+
+@pytest.mark.parametrize("flag,value,message", [
+    ("--configs", "9", "unknown configuration 9"),
+    ("--controllers", "PID", "neither a controller of the suite"),
+    ("--signals", "gust", "unknown signal 'gust'"),
+])
+def test_unknown_names_are_refused(tmp_path, capsys, flag, value, message):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["campaign", "--out", str(tmp_path / "x"), flag, value])
+    assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_controller_file_that_does_not_load_is_refused(tmp_path, capsys):
+    bad = tmp_path / "broken.npz"
+    bad.write_bytes(b"not a zip archive")
+    assert cli.main(["campaign", "--out", str(tmp_path / "x"), "--controllers", str(bad), "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "broken.npz" in err
+    assert not list((tmp_path / "x").glob("runs/*"))
+
+
+def test_an_unreachable_scheduler_fails_within_seconds(tmp_path, capsys):
+    t0 = time.monotonic()
+    assert cli.main(["campaign", "--out", str(tmp_path / "x"), "--scheduler", "tcp://127.0.0.1:9"] + SMALL) == 2
+    assert time.monotonic() - t0 < 30
+    assert "not reachable" in capsys.readouterr().err
+    assert cli.main(["campaign", "--out", str(tmp_path / "x"), "--scheduler", "127.0.0.1"] + SMALL) == 2
+    assert "expected a Dask scheduler address" in capsys.readouterr().err
+
+
+def test_a_folder_of_another_specification_is_refused(serial, capsys):
+    before = sorted(p.name for p in (serial / "runs").iterdir())
+    assert cli.main(["campaign", "--out", str(serial), "--workers", "1", "--seed", "5"] + SMALL) == 2
+    err = capsys.readouterr().err
+    assert "another specification" in err and "settings" in err
+    assert sorted(p.name for p in (serial / "runs").iterdir()) == before
+
+
+# ---------------------------------------------------------------- Monte Carlo
+
+def test_montecarlo_reports_distributions_and_margins(tmp_path):
+    out = tmp_path / "mc"
+    assert cli.main(["montecarlo", "--samples", "2", "--out", str(out), "--controllers", "LQGF", "--duration", "5",
+                     "--workers", "1", "--plots", "off"]) == 0
+    rows = read_csv(out / "montecarlo.csv")
+    assert len(rows) == 2 * 2 * 3 and {r["draw"] for r in rows} == {"0", "1"}
+    summary = {(r["controller"], r["band"]): r for r in read_csv(out / "montecarlo_summary.csv")}
+    s = summary[("LQGF", "2-16")]
+    assert int(s["completed"]) == 2 and 0.0 <= float(s["fraction_improves_on_ol"]) <= 1.0
+    assert float(s["predicted_delta_min"]) < 0 < float(s["predicted_delta_max"])
+    deltas = [float(r["fitted_delta"]) for r in rows if r["controller"] == "LQGF"]
+    assert all(np.isfinite(deltas)) and len(set(deltas)) == 2  # one fitted delta per draw
+    draws = read_csv(out / "draws.csv")
+    assert len(draws) == 2 and "bending_1_sym_hz" in draws[0]
+    assert json.loads((out / "montecarlo.json").read_text())["samples"] == 2
