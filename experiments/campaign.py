@@ -117,9 +117,9 @@ def check_executor(args) -> object | None:
         raise Refused(str(exc)) from None
 
 
-def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str], dict]:
+def prepare_loops(args) -> tuple[list[tuple[str, object]], list[str], dict]:
     """[(name, DiscreteController or None for OL)], [failed designs with causes], {name: Design}
-    of the suite's controllers; the loops are saved to out/controllers."""
+    of the suite's controllers. Nothing is written (``save_loops`` does, once the folder is claimed)."""
     from controllers import suite
     from experiments.design import ModelError, design_or_report, load_models
     from rig.runner import DiscreteController, RigInputError, check_controller
@@ -150,9 +150,13 @@ def prepare_loops(args, out: Path) -> tuple[list[tuple[str, object]], list[str],
     dup = sorted({n for n in seen if seen.count(n) > 1})
     if dup:
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
-    for name, c in loops[1:]:
-        c.save(out / "controllers" / f"{name}.npz")
     return loops, failed, designs
+
+
+def save_loops(loops, out: Path) -> None:
+    for name, c in loops:
+        if c is not None:
+            c.save(out / "controllers" / f"{name}.npz")
 
 
 def load_inputs(args):
@@ -164,6 +168,46 @@ def load_inputs(args):
     except (ValueError, OSError) as exc:
         raise Refused(str(exc)) from None
     return prm, configs
+
+
+def make_tasks(targets, signals, loops, settings, prm, modal_frequencies: bool = False) -> list[dict]:
+    """One task per configuration x signal x loop (in that nesting order); with
+    ``modal_frequencies`` the open-loop task also surveys the article's table modes."""
+    out = []
+    for cfg in targets:
+        for signal in signals:
+            for name, c in loops:
+                out.append({"spec": campaign.make_spec(cfg, name, c, signal, settings, prm), "params": prm,
+                            "controller": None if c is None else campaign.controller_arrays(c),
+                            "modal_frequencies": modal_frequencies and c is None})
+    return out
+
+
+def manifest(kind: str, loops, settings, prm, args, failed: list[str], **extra) -> dict:
+    """What identifies a campaign's results folder (see ``campaign.claim_folder``)."""
+    return {"kind": kind, **extra,
+            "loops": {n: "" if c is None else campaign.digest(campaign.controller_arrays(c)) for n, c in loops},
+            "model_source": args.model_source, "settings": asdict(settings),
+            "parameters_digest": campaign.parameters_digest(prm), "failed_designs": failed}
+
+
+def refuse(prog: str, exc: Exception, client) -> int:
+    print(f"{prog}: {exc}", file=sys.stderr)
+    if client is not None:
+        client.close()
+    return 2
+
+
+def run_stored(tasks_: list[dict], args, client, prog: str, desc: str, article_for=None):
+    """``run_all`` into args.out's store; None after an interrupt (the completed runs are kept)."""
+    try:
+        return run_all(tasks_, campaign.Store(args.out), args, client, desc, article_for)
+    except KeyboardInterrupt:
+        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+        return None
+    finally:
+        if client is not None:
+            client.close()
 
 
 def run_all(specs_tasks: list[dict], store: campaign.Store, args, client, desc: str, article_for=None) -> tuple[list[dict], dict]:
@@ -201,41 +245,24 @@ def main(argv: list[str] | None = None) -> int:
         settings = campaign.Settings(duration_s=duration, seed=args.seed, hardware_seed=args.hardware_seed)
         prm, configs = load_inputs(args)
         client = check_executor(args)
-        args.out.mkdir(parents=True, exist_ok=True)
-        loops, failed, _ = prepare_loops(args, args.out)
-        tasks_ = []
-        for cid in args.configs:
-            for signal in args.signals:
-                for name, c in loops:
-                    spec = campaign.make_spec(configs[cid], name, c, signal, settings, prm)
-                    tasks_.append({"spec": spec, "params": prm, "controller": None if c is None else campaign.controller_arrays(c)})
-        manifest = {"kind": "campaign", "configs": args.configs, "signals": args.signals,
-                    "loops": {n: "" if c is None else campaign.digest(campaign.controller_arrays(c)) for n, c in loops},
-                    "model_source": args.model_source, "settings": asdict(settings),
-                    "parameters_digest": campaign.parameters_digest(prm),
-                    "configurations": {str(c): campaign.configuration_dict(configs[c]) for c in args.configs},
-                    "failed_designs": failed}
-        campaign.claim_folder(args.out, manifest, "campaign")
+        loops, failed, _ = prepare_loops(args)
+        tasks_ = make_tasks([configs[c] for c in args.configs], args.signals, loops, settings, prm)
+        campaign.claim_folder(args.out, manifest("campaign", loops, settings, prm, args, failed, configs=args.configs, signals=args.signals,
+                                                 configurations={str(c): campaign.configuration_dict(configs[c]) for c in args.configs}),
+                              "campaign")
+        save_loops(loops, args.out)
     except (Refused, campaign.SpecMismatch, ValueError) as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
-        if client is not None:
-            client.close()
-        return 2
+        return refuse(prog, exc, client)
     for f in failed:
         print(f"{prog}: design failed, left out: {f}", file=sys.stderr)
 
     from rig import campaign_report
-    from rig.campaign import _article, configuration_from_dict
+    from rig.campaign import article_for, configuration_from_dict
 
-    try:
-        summaries, counts = run_all(tasks_, campaign.Store(args.out), args, client, "campaign",
-                                    lambda t: _article(prm, configuration_from_dict(t["spec"].configuration)))
-    except KeyboardInterrupt:
-        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+    done = run_stored(tasks_, args, client, prog, "campaign", lambda t: article_for(prm, configuration_from_dict(t["spec"].configuration)))
+    if done is None:
         return 130
-    finally:
-        if client is not None:
-            client.close()
+    summaries, counts = done
     rows = campaign_report.norm_rows(summaries)
     from rig.tables import write_csv
 

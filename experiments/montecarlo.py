@@ -27,12 +27,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
-from experiments.campaign import Refused, add_loop_arguments, check_executor, load_inputs, prepare_loops, run_all
+from experiments.campaign import (Refused, add_loop_arguments, check_executor, load_inputs, make_tasks, manifest, prepare_loops,
+                                  refuse, run_stored, save_loops)
 from rig import campaign
 from rig.disturbance_gain import BANDS_HZ
 from rig.io import atomic_write_text
@@ -96,34 +96,19 @@ def main(argv: list[str] | None = None) -> int:
 
         draws = random_configurations(configs, prm, args.samples, args.draw_seed)
         client = check_executor(args)
-        args.out.mkdir(parents=True, exist_ok=True)
-        loops, failed, designs = prepare_loops(args, args.out)
+        loops, failed, designs = prepare_loops(args)
         targets = [configs[0]] + draws  # the nominal article for the reference frequencies and norms
-        tasks_ = []
-        for cfg in targets:
-            for name, c in loops:
-                spec = campaign.make_spec(cfg, name, c, args.signal, settings, prm)
-                tasks_.append({"spec": spec, "params": prm, "controller": None if c is None else campaign.controller_arrays(c),
-                               "modal_frequencies": c is None})
-        manifest = {"kind": "montecarlo", "samples": args.samples, "draw_seed": args.draw_seed, "signal": args.signal,
-                    "loops": {n: "" if c is None else campaign.digest(campaign.controller_arrays(c)) for n, c in loops},
-                    "model_source": args.model_source, "settings": asdict(settings),
-                    "parameters_digest": campaign.parameters_digest(prm), "failed_designs": failed}
-        campaign.claim_folder(args.out, manifest, "montecarlo")
+        tasks_ = make_tasks(targets, [args.signal], loops, settings, prm, modal_frequencies=True)
+        campaign.claim_folder(args.out, manifest("montecarlo", loops, settings, prm, args, failed, samples=args.samples,
+                                                 draw_seed=args.draw_seed, signal=args.signal), "montecarlo")
+        save_loops(loops, args.out)
     except (Refused, campaign.SpecMismatch, ValueError) as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
-        if client is not None:
-            client.close()
-        return 2
+        return refuse(prog, exc, client)
     margins = predicted_margins(designs)
-    try:
-        summaries, counts = run_all(tasks_, campaign.Store(args.out), args, client, "montecarlo")
-    except KeyboardInterrupt:
-        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+    done = run_stored(tasks_, args, client, prog, "montecarlo")
+    if done is None:
         return 130
-    finally:
-        if client is not None:
-            client.close()
+    summaries, counts = done
 
     names = [n for n, _ in loops]
     by = {(s["spec"]["configuration"]["id"], s["spec"]["loop"]): s for s in summaries}

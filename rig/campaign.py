@@ -157,7 +157,8 @@ _ARTICLES: dict[tuple[str, str], object] = {}
 _ARTICLE_CACHE = 8
 
 
-def _article(params: Parameters, config: Configuration):
+def article_for(params: Parameters, config: Configuration):
+    """The built article, cached per process (a worker builds each configuration once)."""
     from rig.build import build_article
 
     key = (parameters_digest(params), digest(configuration_dict(config)))
@@ -190,7 +191,7 @@ def execute(task: dict) -> dict:
     try:
         settings = Settings(**spec.settings)
         config = configuration_from_dict(spec.configuration)
-        article = _article(task["params"], config)
+        article = article_for(task["params"], config)
         c = task["controller"]
         controller = None if c is None else DiscreteController(np.array(c["A"]), np.array(c["B"]), np.array(c["C"]), np.array(c["D"]),
                                                                 c["dt"], name=c["name"], output_unit=c["output_unit"])

@@ -219,6 +219,14 @@ def test_an_aborted_run_is_recorded_and_the_campaign_goes_on(tmp_path):
     assert "Runs that did not complete" in (out / "report.md").read_text()
 
 
+def test_rerun_recordings_on_request(tmp_path):
+    out = tmp_path / "rrd"
+    assert cli.main(["campaign", "--out", str(out), "--workers", "1", "--configs", "0", "--signals", "white-noise",
+                     "--controllers", "none", "--duration", "5", "--plots", "off", "--rerun", "save"]) == 0
+    (rrd,) = (out / "runs").glob("*.rrd")
+    assert rrd.stat().st_size > 10_000 and rrd.stem == next((out / "runs").glob("*.h5")).stem
+
+
 # ---------------------------------------------------------------- bad input
 
 @pytest.mark.parametrize("flag,value,message", [
@@ -253,10 +261,13 @@ def test_an_unreachable_scheduler_fails_within_seconds(tmp_path, capsys):
 
 def test_a_folder_of_another_specification_is_refused(serial, capsys):
     before = sorted(p.name for p in (serial / "runs").iterdir())
-    assert cli.main(["campaign", "--out", str(serial), "--workers", "1", "--seed", "5"] + SMALL) == 2
-    err = capsys.readouterr().err
-    assert "another specification" in err and "settings" in err
+    ctrl = (serial / "controllers" / "LQGF.npz").read_bytes()
+    for other in (["--seed", "5"], ["--model-source", "analytic"]):
+        assert cli.main(["campaign", "--out", str(serial), "--workers", "1"] + SMALL + other) == 2
+        err = capsys.readouterr().err
+        assert "another specification" in err and ("settings" in err or "loops" in err)
     assert sorted(p.name for p in (serial / "runs").iterdir()) == before
+    assert (serial / "controllers" / "LQGF.npz").read_bytes() == ctrl  # the folder's controllers stay
 
 
 # ---------------------------------------------------------------- Monte Carlo
@@ -276,3 +287,19 @@ def test_montecarlo_reports_distributions_and_margins(tmp_path):
     draws = read_csv(out / "draws.csv")
     assert len(draws) == 2 and "bending_1_sym_hz" in draws[0]
     assert json.loads((out / "montecarlo.json").read_text())["samples"] == 2
+
+
+@pytest.mark.slow
+def test_full_campaign(tmp_path):
+    """The README's main job in full: 7 configurations x 3 signals x 8 loops (about 8 min on 2 cores).
+    The open loop completes everywhere; every other run is ok or aborted by the interlock."""
+    out = tmp_path / "full"
+    assert cli.main(["campaign", "--out", str(out)]) == 0
+    rows = read_csv(out / "hinf_norms.csv")
+    assert len(rows) == 7 * 3 * 8 * 3
+    assert {r["config"] for r in rows} == {str(c) for c in range(7)}
+    assert all(r["status"] == "ok" and float(r["norm_db"]) > 0 for r in rows if r["controller"] == "OL")
+    assert all(r["status"] == "ok" or r["status"].startswith("aborted: ") for r in rows)
+    assert len(list((out / "runs").glob("*.h5"))) == 168
+    for sig in campaign.SIGNALS:
+        assert (out / f"range_{sig}.png").exists() and (out / f"change_{sig}.png").exists()
