@@ -1,6 +1,6 @@
 """Benchmark: the campaign on one worker against several, side by side, and Monte Carlo throughput.
 
-    ironbird bench-campaign [--configs 0,1] [--controllers LQGF,InvSens] [--duration S] [--workers N]
+    ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers N]
                             [--samples N]
 
 Runs the same campaign (the configurations given, all three signals, open loop and the
@@ -30,7 +30,7 @@ from rig import tasks
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ironbird bench-campaign", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--configs", default="0,1", help="configurations (default 0,1)")
+    p.add_argument("--configs", default="0,1,2", help="configurations (default 0,1,2)")
     p.add_argument("--controllers", default="LQGF,InvSens", help="controllers besides the open loop (default LQGF,InvSens)")
     p.add_argument("--duration", type=float, default=12.0, help="run length (s, default 12, the campaign's)")
     p.add_argument("--workers", type=int, default=tasks.default_workers(), help="workers of the parallel run (default: the cores)")

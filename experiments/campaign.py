@@ -104,16 +104,16 @@ class Refused(ValueError):
     """Input refused before any run (exit status 2)."""
 
 
-def check_executor(args) -> object | None:
-    """Refuse bad --workers / --scheduler at once; returns a connected Client or None."""
+def check_executor(args) -> tasks.Executor:
+    """Refuse bad --workers / --scheduler at once; returns the started executor (a local cluster
+    starts its workers while the controllers are designed)."""
     if args.scheduler is not None and args.workers is not None:
         raise Refused("give --workers or --scheduler, not both")
-    if args.scheduler is None:
-        args.workers = tasks.check_workers(tasks.default_workers() if args.workers is None else args.workers)
-        return None
+    if args.workers is None:
+        args.workers = 1 if args.scheduler is not None else tasks.default_workers()
     try:
-        return tasks.connect(args.scheduler)
-    except tasks.SchedulerError as exc:
+        return tasks.Executor(args.workers, args.scheduler, warm=campaign.warm)
+    except (tasks.SchedulerError, ValueError) as exc:
         raise Refused(str(exc)) from None
 
 
@@ -191,34 +191,32 @@ def manifest(kind: str, loops, settings, prm, args, failed: list[str], **extra) 
             "parameters_digest": campaign.parameters_digest(prm), "failed_designs": failed}
 
 
-def refuse(prog: str, exc: Exception, client) -> int:
+def refuse(prog: str, exc: Exception, executor) -> int:
     print(f"{prog}: {exc}", file=sys.stderr)
-    if client is not None:
-        client.close()
+    if executor is not None:
+        executor.close()
     return 2
 
 
-def run_stored(tasks_: list[dict], args, client, prog: str, desc: str, article_for=None):
+def run_stored(tasks_: list[dict], args, executor: tasks.Executor, prog: str, desc: str, article_for=None):
     """``run_all`` into args.out's store; None after an interrupt (the completed runs are kept)."""
     try:
-        return run_all(tasks_, campaign.Store(args.out), args, client, desc, article_for)
+        return run_all(tasks_, campaign.Store(args.out), args, executor, desc, article_for)
     except KeyboardInterrupt:
         print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
         return None
     finally:
-        if client is not None:
-            client.close()
+        executor.close()
 
 
-def run_all(specs_tasks: list[dict], store: campaign.Store, args, client, desc: str, article_for=None) -> tuple[list[dict], dict]:
+def run_all(specs_tasks: list[dict], store: campaign.Store, args, executor: tasks.Executor, desc: str, article_for=None) -> tuple[list[dict], dict]:
     """Run the tasks whose results are not stored yet; returns (summaries in task order, counts)."""
     summaries: list[dict | None] = [store.load(t["spec"].key) for t in specs_tasks]
     todo = [i for i, s in enumerate(summaries) if s is None]
     counts = {"reused": len(specs_tasks) - len(todo), "ran": 0}
     t0 = time.perf_counter()
     bar = tqdm(total=len(todo), desc=desc, unit="run")
-    stream = tasks.run_tasks(campaign.execute, [specs_tasks[i] for i in todo], workers=args.workers or 1,
-                             client=client, names=[specs_tasks[i]["spec"].key for i in todo])
+    stream = executor.run(campaign.execute, [specs_tasks[i] for i in todo], names=[specs_tasks[i]["spec"].key for i in todo])
     for j, result in stream:
         i = todo[j]
         summaries[i] = store.save(result)
@@ -237,14 +235,14 @@ def run_all(specs_tasks: list[dict], store: campaign.Store, args, client, desc: 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     prog = "ironbird campaign"
-    client = None
+    executor = None
     try:
         if args.configs is None:
             args.configs = [0] if args.quick else config_list("all")
         duration = args.duration if args.duration is not None else (campaign.QUICK_DURATION_S if args.quick else campaign.DURATION_S)
         settings = campaign.Settings(duration_s=duration, seed=args.seed, hardware_seed=args.hardware_seed)
         prm, configs = load_inputs(args)
-        client = check_executor(args)
+        executor = check_executor(args)
         loops, failed, _ = prepare_loops(args)
         tasks_ = make_tasks([configs[c] for c in args.configs], args.signals, loops, settings, prm)
         campaign.claim_folder(args.out, manifest("campaign", loops, settings, prm, args, failed, configs=args.configs, signals=args.signals,
@@ -252,14 +250,14 @@ def main(argv: list[str] | None = None) -> int:
                               "campaign")
         save_loops(loops, args.out)
     except (Refused, campaign.SpecMismatch, ValueError) as exc:
-        return refuse(prog, exc, client)
+        return refuse(prog, exc, executor)
     for f in failed:
         print(f"{prog}: design failed, left out: {f}", file=sys.stderr)
 
     from rig import campaign_report
     from rig.campaign import article_for, configuration_from_dict
 
-    done = run_stored(tasks_, args, client, prog, "campaign", lambda t: article_for(prm, configuration_from_dict(t["spec"].configuration)))
+    done = run_stored(tasks_, args, executor, prog, "campaign", lambda t: article_for(prm, configuration_from_dict(t["spec"].configuration)))
     if done is None:
         return 130
     summaries, counts = done

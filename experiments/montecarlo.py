@@ -88,14 +88,14 @@ def _delta(freqs: dict, nominal: dict, names: list[str]) -> float:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     prog = "ironbird montecarlo"
-    client = None
+    executor = None
     try:
         settings = campaign.Settings(duration_s=args.duration, seed=args.seed, hardware_seed=args.hardware_seed)
         prm, configs = load_inputs(args)
         from rig.configurations import random_configurations
 
         draws = random_configurations(configs, prm, args.samples, args.draw_seed)
-        client = check_executor(args)
+        executor = check_executor(args)
         loops, failed, designs = prepare_loops(args)
         targets = [configs[0]] + draws  # the nominal article for the reference frequencies and norms
         tasks_ = make_tasks(targets, [args.signal], loops, settings, prm, modal_frequencies=True)
@@ -103,9 +103,9 @@ def main(argv: list[str] | None = None) -> int:
                                                  draw_seed=args.draw_seed, signal=args.signal), "montecarlo")
         save_loops(loops, args.out)
     except (Refused, campaign.SpecMismatch, ValueError) as exc:
-        return refuse(prog, exc, client)
+        return refuse(prog, exc, executor)
     margins = predicted_margins(designs)
-    done = run_stored(tasks_, args, client, prog, "montecarlo")
+    done = run_stored(tasks_, args, executor, prog, "montecarlo")
     if done is None:
         return 130
     summaries, counts = done

@@ -169,6 +169,14 @@ def article_for(params: Parameters, config: Configuration):
     return _ARTICLES[key]
 
 
+def warm() -> None:
+    """Import what a run needs (a worker's first task then starts simulating at once)."""
+    import importlib
+
+    for module in ("rig.build", "rig.runner", "rig.disturbance_gain"):
+        importlib.import_module(module)
+
+
 def table_frequencies(article) -> dict[str, float]:
     """The article's table modes (Hz) by name, from its normal modes (linear survey)."""
     from rig import modal, modal_model

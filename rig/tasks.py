@@ -1,7 +1,7 @@
 """Independent tasks on worker processes: in this process, a local Dask cluster, or a remote one.
 
-``run_tasks(fn, payloads, workers=..., scheduler=...)`` yields ``(index, result)`` as tasks
-finish, in completion order. One worker and no scheduler runs the tasks here, one after the
+``Executor(workers=..., scheduler=...).run(fn, payloads)`` yields ``(index, result)`` as tasks
+finish, in completion order (``run_tasks`` does both in one call). One worker and no scheduler runs the tasks here, one after the
 other (no processes to start; an exception propagates at once). Several workers start a
 ``dask.distributed.LocalCluster`` of single-threaded worker processes on the loopback address;
 a scheduler address (``tcp://host:port``) connects to a running Dask cluster instead, which is
@@ -62,35 +62,56 @@ def local_cluster(workers: int):
     return cluster, Client(cluster, set_as_default=False)
 
 
-def run_tasks(fn: Callable, payloads: Sequence, *, workers: int = 1, scheduler: str | None = None,
-              client=None, names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
-    """Yield (index into ``payloads``, fn(payload)) as each task completes; see the module.
+class Executor:
+    """Where tasks run: this process (one worker, no scheduler), a LocalCluster of ``workers``
+    processes (started at once, so that it starts while the caller prepares its tasks), or
+    the Dask cluster at ``scheduler`` (connected at once: an unreachable one fails here).
+    ``warm``: an importable function each local worker runs on start (imports, caches).
+    Close it (or use it as a context manager) to stop the cluster it started."""
 
-    ``client``: an already connected Client (``connect``), used instead of ``scheduler`` and
-    left open for the caller to close."""
-    if not payloads:
-        return
-    if client is None and scheduler is None and workers == 1:
-        for i, p in enumerate(payloads):
-            yield i, fn(p)
-        return
-    from dask.distributed import as_completed
+    def __init__(self, workers: int = 1, scheduler: str | None = None, warm: Callable | None = None):
+        self.cluster = self.client = None
+        self.workers = check_workers(workers)
+        if scheduler is not None:
+            self.client = connect(scheduler)
+        elif self.workers > 1:
+            self.cluster, self.client = local_cluster(self.workers)
+            if warm is not None:
+                self._warming = [self.client.submit(warm, workers=[w], pure=False, allow_other_workers=False)
+                                 for w in self.client.scheduler_info()["workers"]]
 
-    cluster, own = None, client is None
-    if client is not None:
-        pass
-    elif scheduler is not None:
-        client = connect(scheduler)
-    else:
-        cluster, client = local_cluster(workers)
-    try:
-        keys = [f"{fn.__name__}-{n}" for n in names] if names is not None else None
-        futures = client.map(fn, list(payloads), key=keys, pure=False) if keys else client.map(fn, list(payloads), pure=False)
+    def run(self, fn: Callable, payloads: Sequence, names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
+        """Yield (index into ``payloads``, fn(payload)) as each task completes."""
+        if not payloads:
+            return
+        if self.client is None:
+            for i, p in enumerate(payloads):
+                yield i, fn(p)
+            return
+        from dask.distributed import as_completed
+
+        kw = {"key": [f"{fn.__name__}-{n}" for n in names]} if names is not None else {}
+        futures = self.client.map(fn, list(payloads), pure=False, **kw)
         index = {f.key: i for i, f in enumerate(futures)}
-        for fut in as_completed(futures, loop=client.loop):
+        for fut in as_completed(futures, loop=self.client.loop):
             yield index[fut.key], fut.result()
-    finally:
-        if own:
-            client.close()
-        if cluster is not None:
-            cluster.close()
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+        self.client = self.cluster = None
+
+    def __enter__(self) -> "Executor":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def run_tasks(fn: Callable, payloads: Sequence, *, workers: int = 1, scheduler: str | None = None,
+              names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
+    """``Executor(workers, scheduler).run(fn, payloads, names)``, the executor closed at the end."""
+    with Executor(workers, scheduler) as ex:
+        yield from ex.run(fn, payloads, names)
