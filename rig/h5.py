@@ -18,7 +18,6 @@ complete (``rig.io.atomic_path``), so an interrupted run leaves no file that loo
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import h5py
@@ -94,9 +93,6 @@ def write_run(path: str | Path, run: Run, extra: dict | None = None) -> Path:
             q = poses.create_dataset("qpos", data=run.poses_qpos, compression="gzip", compression_opts=4)
             q.attrs["unit"] = "m, rad (MuJoCo qpos: slides in m, hinges in rad)"
             f.attrs["complete"] = True  # last: a file without it was cut short
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # the temporary file was private (mkstemp); a run file is not
     return path
 
 

@@ -163,6 +163,10 @@ def test_campaign_writes_the_norm_table(serial):
     h5 = sorted((serial / "runs").glob("*.h5"))
     assert len(h5) == 2 and len(list((serial / "runs").glob("*.json"))) == 2
     assert not list(serial.rglob("*.partial"))
+    umask = os.umask(0)
+    os.umask(umask)
+    for p in (serial / "hinf_norms.csv", serial / "report.md", h5[0]):  # ordinary files, not mkstemp's private ones
+        assert p.stat().st_mode & 0o777 == 0o666 & ~umask
 
 
 def test_rerun_reuses_every_completed_run(serial, capsys):
