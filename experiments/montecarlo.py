@@ -35,6 +35,7 @@ from experiments.campaign import (Refused, add_loop_arguments, check_executor, l
                                   refuse, run_stored, save_loops)
 from rig import campaign
 from rig.disturbance_gain import BANDS_HZ
+from rig.robustness import DELTA_CAP
 from rig.io import atomic_write_text
 from rig.tables import markdown, write_csv
 
@@ -142,7 +143,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{settings.duration_s:g} s runs; controllers designed on `{args.model_source}`. "
           f"This invocation: {counts['ran']} runs in {counts['wall_s']:.1f} s ({rate:.1f} runs/min), {counts['reused']} reused.", "",
           "Norms in dB re 1 (in/s^2)/V. Predicted delta interval: the modal sweep's stable interval on the design model "
-          "(measured U); inside: the draw's fitted delta lies in it.", "",
+          f"(measured U; +-{DELTA_CAP:g} is the sweep's cap: no loss of stability found up to there); inside: the draw's "
+          "fitted delta lies in it. fraction_not_aborted is what the rig says about the same draws.", "",
           markdown(SUMMARY_HEADER, summary, digits=2)]
     if args.plots == "on":
         for band in BANDS_HZ:

@@ -190,6 +190,36 @@ def test_dask_cluster_gives_identical_tables(serial, tmp_path):
     assert (out / "hinf_norms.csv").read_text() == (serial / "hinf_norms.csv").read_text()
 
 
+def test_a_lost_worker_costs_time_not_results(serial, tmp_path):
+    """A worker killed in the middle of a run: Dask reruns its task elsewhere, the tables are the same."""
+    import threading
+
+    from rig.tasks import local_cluster
+
+    cluster, client = local_cluster(2)
+    out, result = tmp_path / "lost", {}
+    try:
+        pids = client.run(os.getpid)
+        job = threading.Thread(target=lambda: result.update(rc=cli.main(
+            ["campaign", "--out", str(out), "--scheduler", cluster.scheduler_address] + SMALL)))
+        job.start()
+        deadline = time.monotonic() + 60
+        busy = []
+        while time.monotonic() < deadline and not busy:
+            busy = [w for w, t in client.processing().items() if t]
+            time.sleep(0.05)
+        assert busy, "no task reached a worker"
+        time.sleep(1.0)  # inside the run
+        os.kill(pids[busy[0]], signal.SIGKILL)
+        job.join(timeout=180)
+        assert pids[busy[0]] not in client.run(os.getpid).values()  # that process is gone (its nanny starts another)
+    finally:
+        client.close()
+        cluster.close()
+    assert result.get("rc") == 0
+    assert (out / "hinf_norms.csv").read_text() == (serial / "hinf_norms.csv").read_text()
+
+
 def test_killed_campaign_resumes_with_only_the_missing_runs(tmp_path):
     out = tmp_path / "killed"
     args = [sys.executable, "-m", "experiments.campaign", "--out", str(out), "--workers", "1", "--configs", "0,1",
