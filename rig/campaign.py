@@ -115,6 +115,8 @@ class Settings:
 
     def signal_volts(self, signal: str, seed: int) -> np.ndarray:
         """The disturbance pair's volts (n, 2) for ``signal``."""
+        if signal not in SIGNALS:
+            raise ValueError(f"unknown signal {signal!r}: expected one of {', '.join(SIGNALS)}")
         options = {"time_scale": signals.burst_time_scale(self.duration_s, self.burst_top_hz)} if signal in BURSTS else {}
         return signals.excitation(signal, self.duration_s, self.amplitude_v[signal], seed=seed, **options)
 
@@ -220,13 +222,11 @@ def execute(task: dict) -> dict:
             extra["table_frequencies_hz"] = table_frequencies(article)
     except Exception as exc:  # noqa: BLE001 - reported per run, the campaign goes on
         status, norms, curve = f"failed: {type(exc).__name__}: {exc}", {b: float("nan") for b in disturbance_gain.BANDS_HZ}, None
-        task = dict(task, traceback=traceback.format_exc())
+        extra["traceback"] = traceback.format_exc()
     summary = {"key": spec.key, "spec": asdict(spec), "status": status, "norms_db": norms, "curve": curve,
                "seed": spec.seed, "wall_s": time.perf_counter() - t0,
                "simulated_s": (run.n + int(run.metadata.get("tare_s", 0) * run.sample_rate_hz)) / run.sample_rate_hz if run else 0.0}
     summary.update(extra)
-    if "traceback" in task:
-        summary["traceback"] = task["traceback"]
     return {"summary": summary, "run": run}
 
 

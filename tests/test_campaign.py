@@ -120,6 +120,17 @@ def test_run_keys_and_seeds_follow_the_specification(prm, configs):
         campaign.Settings(duration_s=2.0)
 
 
+def test_a_run_that_fails_is_reported_not_stored(prm, configs, tmp_path):
+    spec = replace(campaign.make_spec(configs[0], "OL", None, "white-noise", campaign.Settings(), prm), signal="gust")
+    result = campaign.execute({"spec": spec, "params": prm, "controller": None})
+    s = result["summary"]
+    assert s["status"].startswith("failed: ValueError: unknown signal 'gust'") and "Traceback" in s["traceback"]
+    assert all(np.isnan(v) for v in s["norms_db"].values())
+    store = campaign.Store(tmp_path)
+    store.save(result)
+    assert store.load(spec.key) is None and not (tmp_path / "runs").exists()
+
+
 def test_random_configurations_are_reproducible_and_within_the_real_ranges(prm, configs):
     a = configurations.random_configurations(configs, prm, 20, seed=7)
     assert a == configurations.random_configurations(configs, prm, 20, seed=7)
