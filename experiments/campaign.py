@@ -271,6 +271,14 @@ def main(argv: list[str] | None = None) -> int:
                                  failed_designs=failed, plots=args.plots == "on")
     bad = [s for s in summaries if s["status"].startswith("failed")]
     aborted = sum(1 for s in summaries if s["status"].startswith("aborted"))
+    from rig.disturbance_gain import BANDS_HZ
+    from rig.tables import markdown
+
+    loop_names = [n for n, _ in loops]
+    if len(loop_names) > 1:
+        print("Mean change of the band norms against the open loop (dB; negative = less disturbance gain):\n")
+        print(markdown(["signal", "loop"] + [f"{b} Hz (dB)" for b in BANDS_HZ] + ["configs"],
+                       campaign_report.improvement_rows(summaries, loop_names, args.configs, args.signals)))
     print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran in {counts['wall_s']:.1f} s, {counts['reused']} reused), "
           f"{aborted} aborted by the interlock, {len(bad)} failed; wrote hinf_norms.csv, hinf_tables.md, report.md to {args.out}")
     for s in bad:
