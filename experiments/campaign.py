@@ -142,7 +142,7 @@ def prepare_loops(args) -> tuple[list[tuple[str, object]], list[str], dict]:
         for name in tqdm(names, desc="designs", unit="controller", leave=False):
             d, cause = design_or_report(name, model, "ironbird campaign")
             if d is None:
-                failed.append(f"{name}: {cause}")
+                failed.append(cause if cause.startswith(name) else f"{name}: {cause}")
                 continue
             designs[name] = d
             loops.append((name, d.discrete()))
