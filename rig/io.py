@@ -9,6 +9,17 @@ from pathlib import Path
 from typing import Iterator
 
 
+def _ordinary_file_mode() -> int:
+    # os.umask can only be read by setting it; done once at import (while the process is still
+    # single-threaded), not per write, so no other thread ever creates a file under umask 0.
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+FILE_MODE = _ordinary_file_mode()
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; move it into place only on success, with the
@@ -20,9 +31,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     tmp = Path(tmp)
     try:
         yield tmp
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, FILE_MODE)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
