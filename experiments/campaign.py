@@ -41,9 +41,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from experiments.common import config_list
+from experiments.design import add_model_arguments
 from rig import campaign, tasks
-from rig.modal_model import SOURCES
-from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
 
 DEFAULT_OUT = Path("results/campaign")
 HEADER = ("config", "controller", "signal", "band", "norm_db", "status")
@@ -77,14 +76,11 @@ def loop_list(text: str) -> list[str]:
 
 def add_loop_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controllers", type=loop_list, default=None, help="'all' (default), suite names and/or .npz files; 'none' for open loop only")
-    p.add_argument("--model-source", choices=SOURCES, default="fe-thesis", help="design model of the suite's controllers (default fe-thesis)")
-    p.add_argument("--identified", type=Path, default=None, help="folder of an `ironbird identify` run (--model-source identified)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores; 1: in this process)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port) instead of local workers")
     p.add_argument("--seed", type=int, default=0, help="base seed (default 0); each run's seed derives from it and its specification")
     p.add_argument("--hardware-seed", type=int, default=0, help="which actuator units the rig has (default 0)")
-    p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
-    p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
+    add_model_arguments(p)  # of the suite's controllers
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -216,13 +212,14 @@ def run_all(specs_tasks: list[dict], store: campaign.Store, args, executor: task
     counts = {"reused": len(specs_tasks) - len(todo), "ran": 0}
     t0 = time.perf_counter()
     bar = tqdm(total=len(todo), desc=desc, unit="run")
+    record = getattr(args, "rerun", "off") == "save" and article_for is not None
+    if record:
+        from rig.live import record_run
     stream = executor.run(campaign.execute, [specs_tasks[i] for i in todo], names=[specs_tasks[i]["spec"].key for i in todo])
     for j, result in stream:
         i = todo[j]
         summaries[i] = store.save(result)
-        if getattr(args, "rerun", "off") == "save" and result["run"] is not None and article_for is not None:
-            from rig.live import record_run
-
+        if record and result["run"] is not None:
             key = result["summary"]["key"]
             record_run(article_for(specs_tasks[i]), result["run"], store.runs / f"{key}.rrd", name=f"ironbird_{key}")
         counts["ran"] += 1
@@ -256,34 +253,34 @@ def main(argv: list[str] | None = None) -> int:
 
     from rig import campaign_report
     from rig.campaign import article_for, configuration_from_dict
+    from rig.tables import write_csv
 
     done = run_stored(tasks_, args, executor, prog, "campaign", lambda t: article_for(prm, configuration_from_dict(t["spec"].configuration)))
     if done is None:
         return 130
     summaries, counts = done
-    rows = campaign_report.norm_rows(summaries)
-    from rig.tables import write_csv
-
-    write_csv(args.out / "hinf_norms.csv", HEADER, rows)
-    executor = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} worker process(es)"
-    campaign_report.write_report(args.out, summaries, [n for n, _ in loops], args.configs, args.signals, settings,
-                                 counts=counts, executor=executor, model_source=args.model_source,
-                                 failed_designs=failed, plots=args.plots == "on")
-    bad = [s for s in summaries if s["status"].startswith("failed")]
-    aborted = sum(1 for s in summaries if s["status"].startswith("aborted"))
-    from rig.disturbance_gain import BANDS_HZ
-    from rig.tables import markdown
-
+    write_csv(args.out / "hinf_norms.csv", HEADER, campaign_report.norm_rows(summaries))
+    where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} worker process(es)"
     loop_names = [n for n, _ in loops]
+    campaign_report.write_report(args.out, summaries, loop_names, args.configs, args.signals, settings,
+                                 counts=counts, executor=where, model_source=args.model_source,
+                                 failed_designs=failed, plots=args.plots == "on")
     if len(loop_names) > 1:
         print("Mean change of the band norms against the open loop (dB; negative = less disturbance gain):\n")
-        print(markdown(["signal", "loop"] + [f"{b} Hz (dB)" for b in BANDS_HZ] + ["configs"],
-                       campaign_report.improvement_rows(summaries, loop_names, args.configs, args.signals)))
+        print(campaign_report.improvement_table(summaries, loop_names, args.configs, args.signals))
+    aborted = sum(1 for s in summaries if s["status"].startswith("aborted"))
+    failed_runs = sum(1 for s in summaries if s["status"].startswith("failed"))
     print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran in {counts['wall_s']:.1f} s, {counts['reused']} reused), "
-          f"{aborted} aborted by the interlock, {len(bad)} failed; wrote hinf_norms.csv, hinf_tables.md, report.md to {args.out}")
+          f"{aborted} aborted by the interlock, {failed_runs} failed; wrote hinf_norms.csv, hinf_tables.md, report.md to {args.out}")
+    return exit_status(prog, summaries, failed)
+
+
+def exit_status(prog: str, summaries: list[dict], failed_designs: list[str]) -> int:
+    """Name each run that failed (stderr); 1 when a run or a design failed, else 0."""
+    bad = [s for s in summaries if s["status"].startswith("failed")]
     for s in bad:
         print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
-    return 1 if (bad or failed) else 0
+    return 1 if (bad or failed_designs) else 0
 
 
 if __name__ == "__main__":

@@ -46,15 +46,20 @@ def controller_list(text: str) -> list[str]:
     return names
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="ironbird design", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_model_arguments(p: argparse.ArgumentParser) -> None:
+    """--model-source, --identified, --parameters, --configurations: what ``models_or_report`` reads."""
     p.add_argument("--model-source", choices=SOURCES, default="fe-thesis", help="design model (default fe-thesis, as the thesis did)")
-    p.add_argument("--out", type=Path, required=True, help="output folder")
-    p.add_argument("--controllers", type=controller_list, default=list(suite.NAMES), help="comma list or 'all' (default all)")
     p.add_argument("--identified", type=Path, default=None, help="folder of an `ironbird identify` run (for --model-source identified)")
-    p.add_argument("--plots", choices=("on", "off"), default="on")
     p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
     p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ironbird design", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--controllers", type=controller_list, default=list(suite.NAMES), help="comma list or 'all' (default all)")
+    p.add_argument("--plots", choices=("on", "off"), default="on")
+    add_model_arguments(p)
     return p
 
 

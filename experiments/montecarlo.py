@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.campaign import (Refused, add_loop_arguments, check_executor, load_inputs, make_tasks, manifest, prepare_loops,
+from experiments.campaign import (Refused, add_loop_arguments, check_executor, exit_status, load_inputs, make_tasks, manifest, prepare_loops,
                                   refuse, run_stored, save_loops)
 from rig import campaign
 from rig.disturbance_gain import BANDS_HZ
@@ -138,6 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = summarise(rows, names, margins)
     write_csv(args.out / "montecarlo_summary.csv", SUMMARY_HEADER, summary)
     rate = counts["ran"] / counts["wall_s"] * 60 if counts["ran"] else float("nan")
+    table = markdown(SUMMARY_HEADER, summary, digits=2)
     md = [f"# Monte Carlo over {args.samples} sandbag configurations ({args.signal})", "",
           f"Draws uniform within the real configurations' sandbag ranges (draw seed {args.draw_seed}); "
           f"{settings.duration_s:g} s runs; controllers designed on `{args.model_source}`. "
@@ -145,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
           "Norms in dB re 1 (in/s^2)/V. Predicted delta interval: the modal sweep's stable interval on the design model "
           f"(measured U; +-{DELTA_CAP:g} is the sweep's cap: no loss of stability found up to there); inside: the draw's "
           "fitted delta lies in it. fraction_not_aborted is what the rig says about the same draws.", "",
-          markdown(SUMMARY_HEADER, summary, digits=2)]
+          table]
     if args.plots == "on":
         for band in BANDS_HZ:
             p = plot_distribution(args.out / f"montecarlo_{band}.png", rows, names, band)
@@ -154,12 +155,9 @@ def main(argv: list[str] | None = None) -> int:
     if failed:
         md += ["", "Designs that failed (left out):", ""] + [f"- {f}" for f in failed]
     atomic_write_text(args.out / "montecarlo.md", "\n".join(md) + "\n")
-    print(markdown(SUMMARY_HEADER, summary, digits=2))
+    print(table)
     print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran at {rate:.1f} runs/min, {counts['reused']} reused); wrote montecarlo.csv to {args.out}")
-    bad = [s for s in summaries if s["status"].startswith("failed")]
-    for s in bad:
-        print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
-    return 1 if (bad or failed) else 0
+    return exit_status(prog, summaries, failed)
 
 
 def summarise(rows, names, margins) -> list[list]:

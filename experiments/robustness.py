@@ -29,11 +29,9 @@ import numpy as np
 from tqdm import tqdm
 
 from controllers import suite
-from experiments.design import controller_list, design_or_report, models_or_report
+from experiments.design import add_model_arguments, controller_list, design_or_report, models_or_report
 from rig import lft, robustness
 from rig.io import atomic_write_text
-from rig.modal_model import SOURCES
-from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
 from rig.reference import CONFIG_IDS
 from rig.tables import markdown, write_csv
 
@@ -45,16 +43,13 @@ CHECK_HEADER = ("controller", "config", "delta_fit", "predicted_stable", "rig_li
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ironbird robustness", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--model-source", choices=SOURCES, default="fe-thesis", help="design model (default fe-thesis)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--controllers", type=controller_list, default=list(suite.NAMES), help="comma list or 'all' (default all)")
-    p.add_argument("--identified", type=Path, default=None, help="folder of an `ironbird identify` run (for --model-source identified)")
     p.add_argument("--rig-check", choices=("on", "off"), default="on", help="compare the delta margins with the rig's configurations (default on)")
     p.add_argument("--rig-seconds", type=float, default=3.0, help="length of each closed-loop check run (s, default 3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the check runs' noise and disturbance")
     p.add_argument("--plots", choices=("on", "off"), default="on")
-    p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
-    p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
+    add_model_arguments(p)
     return p
 
 

@@ -83,6 +83,12 @@ def improvement_rows(summaries, loops, configs, signals) -> list[list]:
     return rows
 
 
+def improvement_table(summaries, loops, configs, signals) -> str:
+    """``improvement_rows`` as Markdown (the report's and the command's summary)."""
+    return markdown(["signal", "loop"] + [f"{b} Hz (dB)" for b in BANDS_HZ] + ["configs"],
+                    improvement_rows(summaries, loops, configs, signals))
+
+
 def _curves(summaries, loop, sig, configs):
     idx = _index(summaries)
     f, rows = None, []
@@ -212,7 +218,7 @@ def write_report(out: Path, summaries, loops, configs, signals, settings, *, cou
         "",
         "## Change of the band norms against the open loop (mean over configurations, dB; negative = less disturbance gain)",
         "",
-        markdown(["signal", "loop"] + [f"{b} Hz (dB)" for b in BANDS_HZ] + ["configs"], improvement_rows(summaries, loops, configs, signals)),
+        improvement_table(summaries, loops, configs, signals),
         "## Tables",
         "",
         tables,
