@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, required=True, help="seed of every random draw in the run (noise, drift, white noise)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--rerun", choices=("save", "spawn", "off"), default="save", help="Rerun recording: save .rrd (default), spawn a viewer (and save), off")
+    p.add_argument("--viewer-port", type=int, default=9876, help="port of the Rerun viewer for --rerun spawn (default 9876; one is started unless it is listening)")
     p.add_argument("--amplitude", type=float, default=1.0, help="signal amplitude (V, default 1.0)")
     p.add_argument("--f0", type=float, default=1.0, help="chirp start frequency (Hz, default 1)")
     p.add_argument("--f1", type=float, default=40.0, help="chirp end frequency (Hz, default 40)")
@@ -112,7 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.rerun != "off":
         from rig.live import record_run
 
-        outputs.append(record_run(article, result, args.out / f"{name}.rrd", spawn=args.rerun == "spawn", name=f"ironbird_{name}"))
+        outputs.append(record_run(article, result, args.out / f"{name}.rrd", spawn=args.rerun == "spawn", name=f"ironbird_{name}",
+                                  port=args.viewer_port))
     speed = f", {(result.n + rig.n_tare) / rig.rate_hz / wall:.2f}x real time" if result.ok else ""
     print(f"{name}: {result.status}; {result.n} samples at {result.sample_rate_hz:g} Hz{speed}; "
           f"wrote {', '.join(str(p) for p in outputs)}")

@@ -123,9 +123,11 @@ def log_run(rec: rr.RecordingStream, article: ArticleModel, run: Run) -> None:
 
 
 def record_run(article: ArticleModel, run: Run, path: str | Path | None = None, spawn: bool = False,
-               name: str = "ironbird_run") -> Path | None:
+               name: str = "ironbird_run", port: int = 9876) -> Path | None:
     """Save ``run`` as a Rerun recording at ``path`` (.rrd, atomically) and/or stream it to a
-    spawned viewer. Returns the path (None when only spawned)."""
+    viewer on ``port`` (one is started unless something already listens there: a running
+    viewer, or ``rerun --port PORT --save FILE`` on a machine without a display). Returns the
+    path (None when only spawned)."""
     if path is None and not spawn:
         raise ValueError("record_run: give a path, spawn=True, or both")
     rec = rr.RecordingStream(name)
@@ -136,12 +138,12 @@ def record_run(article: ArticleModel, run: Run, path: str | Path | None = None, 
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         if tmp is not None and spawn:
-            rec.spawn(connect=False)  # start a viewer; the stream goes to it and to the file
-            rec.set_sinks(rr.FileSink(tmp), rr.GrpcSink(), default_blueprint=blueprint())
+            rec.spawn(port=port, connect=False)  # start a viewer; the stream goes to it and to the file
+            rec.set_sinks(rr.FileSink(tmp), rr.GrpcSink(f"rerun+http://127.0.0.1:{port}/proxy"), default_blueprint=blueprint())
         elif tmp is not None:
             rec.save(tmp, default_blueprint=blueprint())
         else:
-            rec.spawn(default_blueprint=blueprint())
+            rec.spawn(port=port, default_blueprint=blueprint())
         log_run(rec, article, run)
         rec.flush()
         rec.disconnect()

@@ -358,6 +358,54 @@ def test_cli_run_writes_hdf5_and_a_verified_rerun_recording(tmp_path, capsys):
     assert len(set(frames["/rig/bodies/wing_left_10"])) == 20 and len(frames["/rig/forces/gust_left"]) == 20  # 50 Hz
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_listening(port: int, proc: subprocess.Popen, timeout_s: float = 30.0) -> None:
+    import socket
+    import time
+
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        assert proc.poll() is None, proc.stderr.read()
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.1)
+    raise AssertionError(f"nothing listens on port {port} after {timeout_s} s")
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")  # the receiver's stream copy, read whole
+def test_cli_rerun_spawn_streams_to_the_viewer_and_saves(tmp_path, capsys):
+    # No display here: Rerun's own receiver (``rerun --port P --save FILE``) stands in for the
+    # viewer; spawn finds it listening and streams to it instead of starting a window.
+    port, received = _free_port(), tmp_path / "viewer" / "received.rrd"
+    received.parent.mkdir()
+    viewer = subprocess.Popen([str(RERUN_CLI), "--port", str(port), "--save", str(received)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_listening(port, viewer)
+        argv = ["--config", "0", "--excitation", "step", "--duration", "0.2", "--seed", "1", "--out", str(tmp_path / "run"),
+                "--rerun", "spawn", "--viewer-port", str(port)] + _timestep_option()
+        assert run_cli.main(argv) == 0, capsys.readouterr().err
+    finally:
+        viewer.send_signal(2)  # Ctrl-C: the receiver closes its file
+        viewer.wait(timeout=30)
+    name = "cfg0_step_inboth_none_seed1"
+    local = tmp_path / "run" / f"{name}.rrd"
+    verify = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(local)], capture_output=True, text=True, timeout=60)
+    assert verify.returncode == 0, verify.stdout + verify.stderr
+    for path in (local, received):
+        frames = _frames(RrdReader(path), live.TIMELINE)
+        assert len(frames["/rig/sensors/accel/1"]) == 100 and len(frames["/rig/drive/gust_left"]) == 100, path
+        assert "/rig/bodies/wing_left_1" in frames, path
+
+
 def test_cli_refuses_bad_input_before_running(tmp_path, capsys):
     base = ["--config", "0", "--duration", "0.2", "--seed", "0", "--out", str(tmp_path), "--rerun", "off"]
     cases = [
