@@ -21,3 +21,14 @@ def config_list(text: str) -> list[int]:
             raise argparse.ArgumentTypeError(f"--config {text!r}: unknown configuration {cid} (expected 0-6 or 'all')")
         out.append(cid)
     return out
+
+
+def positive_int(text: str) -> int:
+    """A whole number >= 1 (counts of samples, jobs, workers), refused with a clear message otherwise."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} is too small: at least 1")
+    return n

@@ -33,6 +33,7 @@ import numpy as np
 
 from experiments.campaign import (Refused, add_loop_arguments, check_executor, exit_status, load_inputs, make_tasks, manifest, prepare_loops,
                                   refuse, run_stored, save_loops)
+from experiments.common import positive_int
 from rig import campaign
 from rig.disturbance_gain import BANDS_HZ
 from rig.robustness import DELTA_CAP
@@ -43,16 +44,6 @@ DEFAULT_OUT = Path("results/montecarlo")
 HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status")
 SUMMARY_HEADER = ("controller", "band", "completed", "mean_db", "std_db", "p5_db", "p50_db", "p95_db", "fraction_improves_on_ol",
                   "predicted_delta_min", "predicted_delta_max", "fraction_inside_predicted", "fraction_not_aborted")
-
-
-def positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--samples {text!r}: not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"--samples {n}: need at least one draw")
-    return n
 
 
 def build_parser() -> argparse.ArgumentParser:
