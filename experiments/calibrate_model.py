@@ -6,19 +6,23 @@
 measured frequencies; ``configs`` fits each configuration's sandbags (masses and positions)
 in models/ironbird/configurations.toml with the structure held. Both files are rewritten in
 place (atomically), then the committed survey table (rig/data/modal_survey_reference.csv) and
-the nominal MJCF (models/ironbird/) are regenerated. Takes tens of minutes on two cores.
+the nominal MJCF (models/ironbird/) are regenerated. The structure stage is a local
+least-squares polish from the file's values (minutes); each configuration is a seeded
+differential evolution plus a polish, about 7 min, two at a time with ``--jobs 2``.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-from experiments.common import config_list
+from experiments.common import config_list, positive_int
 from rig import calibration, configurations, params
 from rig.io import atomic_write_text
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS, MODEL_DIR, SURVEY_TABLE
@@ -30,7 +34,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="what to fit ('none' only regenerates the survey table and the MJCF)")
     p.add_argument("--configs", type=config_list, default=list(range(1, 7)), help="sandbag configurations to fit (default 1-6)")
     p.add_argument("--max-evals", type=int, default=300, help="model evaluations per least-squares run")
-    p.add_argument("--starts", type=int, default=4, help="seeded multi-starts per configuration")
+    p.add_argument("--generations", type=int, default=25, help="differential-evolution generations per configuration (seeded by its id)")
+    p.add_argument("--jobs", type=positive_int, default=2, help="configurations fitted at once, one process each (default 2)")
     p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)
     p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
     return p
@@ -71,11 +76,16 @@ def main(argv: list[str] | None = None) -> int:
         params.write_values(args.parameters, {(s, k): fitted[s][k] for s, k, _, _ in calibration.STRUCTURE_FREE})
         prm = params.load(args.parameters)
     if args.stage in ("configs", "all"):
-        for cid in tqdm(args.configs, desc="sandbag fits", unit="config"):
-            fitted, res = calibration.calibrate_configuration(prm, configs[cid], max_nfev=args.max_evals, starts=args.starts, seed=cid)
-            print(f"cfg{cid}: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
-            configs[cid] = fitted
-            atomic_write_text(args.configurations, configurations.to_toml(configs))
+        # Configurations are independent fits: one process each, the file rewritten as each lands.
+        with ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(calibration.calibrate_configuration, prm, configs[cid], min(args.max_evals, 60), args.generations, cid): cid
+                       for cid in args.configs}
+            for fut in tqdm(as_completed(futures), total=len(futures), desc="sandbag fits", unit="config"):
+                cid = futures[fut]
+                fitted, res = fut.result()
+                tqdm.write(f"cfg{cid}: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
+                configs[cid] = fitted
+                atomic_write_text(args.configurations, configurations.to_toml(configs))
     regenerate_outputs(prm, configurations.load_all(prm, args.configurations), args.parameters)
     return 0
 

@@ -162,7 +162,7 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
     _mesh_geom(spec, centre, "fuselage_centre", geometry.centred_tube(f["centre_length"], f["centre_width"], bh, tw), assets, rho)
     if f["centre_ballast"] > 0:
         for side, sy in SIDES.items():
-            _box(centre, f"centre_ballast_{side}", (0.08, 0.025, bh / 2 - tw), (0, sy * f["centre_ballast_offset"], 0), f["centre_ballast"] / 2)
+            _box(centre, f"centre_ballast_{side}", (0.08, 0.025, bh / 2 - tw), (f["centre_ballast_x"], sy * f["centre_ballast_offset"], 0), f["centre_ballast"] / 2)
 
     # Legs (to the ceiling) and the coil springs.
     leg_top = bh / 2 + s["leg_length"]
@@ -214,11 +214,23 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
                 for side, sy in SIDES.items():
                     _box(parent, f"tail_ballast_{side}", (0.03, 0.02, 0.015), (-ell + tail["stabiliser_chord"] / 2, sy * tail["ballast_offset"], -bh / 2 - t - 0.015), tail["ballast"] / 2)
 
+    # The wing sheet's carry-through, from root to root inside the chassis, on the bolted
+    # joint's compliance (heave and pitch springs at the chassis centre). Without it the
+    # roots are clamped alike for symmetric and antisymmetric wing torsion: the fuselage's
+    # pitch stiffness is about 1000x the wings' torsion stiffness, so the torsion pair could
+    # not split as measured (Table A: 11.78 / 12.73 Hz).
+    carry = centre.add_body(name="wing_carry_through", pos=[0, 0, 0])
+    for name, jtype, axis, k in (("heave", mujoco.mjtJoint.mjJNT_SLIDE, (0, 0, 1), f["wing_mount_heave_stiffness"]),
+                                 ("pitch", mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0), f["wing_mount_pitch_stiffness"])):
+        carry.add_joint(name=f"fuselage_wing_mount_{name}", type=jtype, axis=list(axis), stiffness=k,
+                        damping=2 * w["joint_damping_ratio"] * k / (2 * np.pi * 30.0))
+    _mesh_geom(spec, carry, "wing_carry_through", geometry.plate((w["root_chord"], 2 * layout.wing_root_y, w["root_thickness"]), (0, 0, 0)), assets, rho)
+
     # Wings: chains of tapered sheet segments, joints at each segment's inboard edge on the
     # mid-chord line (the elastic axis of a flat sheet).
     ell = layout.wing_segment_length
     for side, sy in SIDES.items():
-        parent, pos = centre, [0, sy * layout.wing_root_y, 0]
+        parent, pos = carry, [0, sy * layout.wing_root_y, 0]
         for i in range(layout.wing_segments):
             s0, s1 = i * ell, (i + 1) * ell
             c0, c1 = layout.chord_at(s0), layout.chord_at(s1)

@@ -23,11 +23,12 @@ def _settle(spec: mujoco.MjSpec, params: Parameters, qpos0: np.ndarray | None) -
     return model, linear.equilibrium(model, np.zeros(model.nq) if qpos0 is None else qpos0)
 
 
-def _set_rest_lengths(spec: mujoco.MjSpec, params: Parameters) -> None:
+def _set_rest_lengths(spec: mujoco.MjSpec, params: Parameters) -> np.ndarray:
     """Set each coil spring's free length so the article hangs level at the design height.
 
     As on the real rig (turnbuckles on the springs), the four spring forces are the
     least-norm set that carries the weight with no net moment about the centre of mass.
+    Returns the horizontal position (x, y, m) of the weight's centre the springs carry.
     """
     s, st = params["suspension"], params["stinger"]
     model = spec.compile()
@@ -54,6 +55,7 @@ def _set_rest_lengths(spec: mujoco.MjSpec, params: Parameters) -> None:
     for a in spec.actuators:
         if a.name.startswith("stinger_"):
             a.biasprm[0] = st["axial_stiffness"] * L0
+    return cg
 
 
 def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.Modes, targets: np.ndarray) -> np.ndarray:

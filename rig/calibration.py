@@ -19,7 +19,7 @@ import scipy.optimize
 from rig import linear, modal
 from rig.article import build_spec
 from rig.build import _set_rest_lengths, check_step_stability
-from rig.configurations import Configuration, ConfigurationError, Sandbag, chord_at, validate
+from rig.configurations import Configuration, ConfigurationError, Sandbag, chord_at, describe_sandbags, validate
 from rig.params import ParameterError, Parameters
 from rig.reference import MODE_NAMES, measured_frequencies_hz
 
@@ -47,21 +47,37 @@ STRUCTURE_FREE = (
     ("fuselage", "nose_ballast_offset", 0.02, 0.25),
     ("tail", "ballast", 0.0, 8.0),
     ("tail", "ballast_offset", 0.02, 0.27),
+    ("fuselage", "wing_mount_heave_stiffness", 2.0e5, 2.0e7),
+    ("fuselage", "wing_mount_pitch_stiffness", 3.0e3, 3.0e5),
+    ("fuselage", "centre_ballast_x", -0.30, 0.30),
 )
+# Stiffnesses spanning decades are searched on a log scale (frequency goes as sqrt(k)).
+LOG_SCALED = {("fuselage", "wing_mount_heave_stiffness"), ("fuselage", "wing_mount_pitch_stiffness")}
 BAG_MASS = (0.45, 2.5)  # kg, 1 to 5.5 lb
 
 
 VISIBLE_LIMIT_HZ = 32.0  # no other wing mode may show at the tips below this (the 2-29 Hz table band)
 
 
-def _survey(params: Parameters, config: Configuration, wing_segments: int | None = None, stepped: bool = True) -> modal.Modes:
+# A test engineer hangs the article with the springs loaded alike: the weight's centre within
+# the middle quarter of the legs' fore-aft spacing (spring loads no worse than 62/38 %).
+HANG_LIMIT = 0.25
+
+
+def _survey_and_hang(params: Parameters, config: Configuration, wing_segments: int | None = None,
+                     stepped: bool = True) -> tuple[modal.Modes, float]:
+    """The modes and the weight's fore-aft offset from the legs' centre as a fraction of leg_x."""
     spec, _, _ = build_spec(params, config, wing_segments)
-    _set_rest_lengths(spec, params)
+    cg = _set_rest_lengths(spec, params)
     model = spec.compile()
     modes = modal.normal_modes(model, linear.equilibrium(model, np.zeros(model.nq)))
     if stepped:  # a trial the rig could not step is no fit (a convergence study need not step)
         check_step_stability(modes, model.opt.timestep)
-    return modes
+    return modes, float(abs(cg[0]) / params["suspension"]["leg_x"])
+
+
+def _survey(params: Parameters, config: Configuration, wing_segments: int | None = None, stepped: bool = True) -> modal.Modes:
+    return _survey_and_hang(params, config, wing_segments, stepped)[0]
 
 
 def table_frequencies(params: Parameters, config: Configuration, wing_segments: int | None = None,
@@ -85,12 +101,13 @@ def extra_visible_modes(modes: modal.Modes) -> list[tuple[float, float]]:
 
 
 def _fit_residual(params: Parameters, config: Configuration, target: np.ndarray) -> np.ndarray:
-    """Relative frequency errors, plus a smooth penalty for other modes that the tip
-    accelerometers would see inside the table band (they would crowd the identification)."""
-    modes = _survey(params, config)
+    """Relative frequency errors, plus smooth penalties for other modes that the tip
+    accelerometers would see inside the table band (they would crowd the identification) and
+    for a hang that loads the springs unevenly (beyond HANG_LIMIT)."""
+    modes, hang = _survey_and_hang(params, config)
     f = np.array([modes.frequencies_hz[modes.table[n]] for n in MODE_NAMES])
     penalty = sum(max(0.0, vis - 0.3) * (1.0 - fx / VISIBLE_LIMIT_HZ) for fx, vis in extra_visible_modes(modes))
-    return np.append(f / target - 1.0, 0.5 * penalty)
+    return np.append(f / target - 1.0, [0.5 * penalty, max(0.0, hang - HANG_LIMIT)])
 
 
 @dataclass
@@ -110,11 +127,26 @@ def _residual(fn, size: int):
     return wrapped
 
 
+def _structure_bounds() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lower and upper bounds of STRUCTURE_FREE (log10 of the log-scaled ones) and the log mask."""
+    log = np.array([(s, k) in LOG_SCALED for s, k, _, _ in STRUCTURE_FREE])
+    lo = np.array([b[2] for b in STRUCTURE_FREE], dtype=float)
+    hi = np.array([b[3] for b in STRUCTURE_FREE], dtype=float)
+    return np.where(log, np.log10(np.where(log, lo, 1.0)), lo), np.where(log, np.log10(np.where(log, hi, 1.0)), hi), log
+
+
+def _structure_unit(x: np.ndarray) -> np.ndarray:
+    """Parameter values -> unit variables in [1, 2] (clipped to the bounds)."""
+    lo, hi, log = _structure_bounds()
+    x = np.where(log, np.log10(np.where(log, np.maximum(x, 1e-30), 1.0)), x)
+    return 1.0 + (np.clip(x, lo, hi) - lo) / (hi - lo)
+
+
 def _structure_params(u: np.ndarray, params: Parameters) -> Parameters:
     """Unit variables in [1, 2] (relative finite-difference steps never vanish) -> parameters."""
-    lo = np.array([b[2] for b in STRUCTURE_FREE])
-    hi = np.array([b[3] for b in STRUCTURE_FREE])
+    lo, hi, log = _structure_bounds()
     x = lo + (hi - lo) * (np.asarray(u) - 1.0)
+    x = np.where(log, 10.0 ** x, x)
     values = {(s, k): v for (s, k, _, _), v in zip(STRUCTURE_FREE, x)}
     box = values[("fuselage", "centre_width")]
     values[("fuselage", "centre_ballast_offset")] = min(values[("fuselage", "centre_ballast_offset")], box / 2 - 0.03)
@@ -140,10 +172,7 @@ def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 
     least-squares run then polishes the best point.
     """
     target = measured_frequencies_hz(0)
-    lo = np.array([b[2] for b in STRUCTURE_FREE])
-    hi = np.array([b[3] for b in STRUCTURE_FREE])
-    x0 = np.clip([params[s][k] for s, k, _, _ in STRUCTURE_FREE] if x0 is None else x0, lo, hi)
-    u0 = 1.0 + (x0 - lo) / (hi - lo)
+    u0 = _structure_unit(np.array([params[s][k] for s, k, _, _ in STRUCTURE_FREE] if x0 is None else x0, dtype=float))
     nominal = Configuration(0, "nominal")
     nfev = 0
     if global_iterations > 0:
@@ -152,7 +181,7 @@ def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 
             maxiter=global_iterations, popsize=8, tol=1e-8, polish=False, workers=workers,
             updating="deferred" if workers != 1 else "immediate", disp=bool(verbose))
         u0, nfev = de.x, de.nfev
-    fn = _residual(lambda u: _fit_residual(_structure_params(u, params), nominal, target), len(target) + 1)
+    fn = _residual(lambda u: _fit_residual(_structure_params(u, params), nominal, target), len(target) + 2)
     res = scipy.optimize.least_squares(fn, u0, bounds=(1, 2), diff_step=3e-3,
                                        xtol=1e-12, ftol=1e-12, max_nfev=max_nfev, verbose=verbose)
     fitted = _structure_params(res.x, params)
@@ -186,24 +215,25 @@ def _unit_from(bags: tuple[Sandbag, ...], params: Parameters) -> np.ndarray:
     return np.clip(u, 0, 1)
 
 
-def calibrate_configuration(params: Parameters, config: Configuration, max_nfev: int = 150,
-                            starts: int = 4, seed: int = 0, verbose: int = 0) -> tuple[Configuration, FitResult]:
+def calibrate_configuration(params: Parameters, config: Configuration, max_nfev: int = 60,
+                            global_iterations: int = 25, seed: int = 0, verbose: int = 0) -> tuple[Configuration, FitResult]:
     """Fit the bags' (span, chord fraction, mass) of ``config`` to its Table A column.
 
-    Multi-start (seeded) from the current placement and random ones; keeps the best.
+    A seeded differential evolution over the unit box (started with the current placement in
+    its population) and a bounded least-squares polish, keeping the better: the residual has
+    walls where two modes trade labels, on which a gradient method started elsewhere stops
+    after a few steps (multi-start least squares left configurations 1, 4, 5 and 6 at 5-12 %).
     """
     target = measured_frequencies_hz(config.id)
     wings = tuple(b.wing for b in config.sandbags)
-    fn = _residual(lambda u: _fit_residual(params, replace(config, sandbags=_bags_from(u, params, wings)), target), len(target) + 1)
-    rng = np.random.default_rng(seed)
-    inits = [_unit_from(config.sandbags, params)] + [rng.uniform(0.1, 0.9, 3 * len(wings)) for _ in range(starts - 1)]
-    best, nfev = None, 0
-    for u0 in inits:
-        res = scipy.optimize.least_squares(fn, u0, bounds=(0, 1), diff_step=1e-3, max_nfev=max_nfev, verbose=verbose)
-        nfev += res.nfev
-        if best is None or res.cost < best.cost:
-            best = res
-    fitted = replace(config, sandbags=_bags_from(best.x, params, wings))
+    fn = _residual(lambda u: _fit_residual(params, replace(config, sandbags=_bags_from(u, params, wings)), target), len(target) + 2)
+    u0 = _unit_from(config.sandbags, params)
+    de = scipy.optimize.differential_evolution(lambda u: float(np.sum(fn(u) ** 2)), [(0.0, 1.0)] * len(u0), x0=u0, seed=seed,
+                                               maxiter=global_iterations, popsize=10, tol=1e-10, polish=False, disp=bool(verbose))
+    res = scipy.optimize.least_squares(fn, de.x, bounds=(0, 1), diff_step=1e-3, max_nfev=max_nfev, verbose=verbose)
+    u = res.x if 2 * res.cost < de.fun else de.x
+    bags = _bags_from(u, params, wings)
+    fitted = replace(config, sandbags=bags, description=describe_sandbags(bags))
     validate(fitted, params)
     f = table_frequencies(params, fitted)
-    return fitted, FitResult(f, 100 * (f / target - 1), nfev)
+    return fitted, FitResult(f, 100 * (f / target - 1), de.nfev + res.nfev)

@@ -124,6 +124,16 @@ def load_all(params: Parameters, path: str | Path = DEFAULT_CONFIGURATIONS) -> d
     return out
 
 
+def describe_sandbags(sandbags: tuple[Sandbag, ...]) -> str:
+    """A one-line description in the lab's words, e.g. '3.3 lb left leading edge at 0.46 m'."""
+    if not sandbags:
+        return "no added mass"
+    def where(chord_fraction: float) -> str:
+        return "leading edge" if chord_fraction < 0.4 else "trailing edge" if chord_fraction > 0.6 else "mid-chord"
+
+    return "; ".join(f"{b.mass / 0.45359237:.1f} lb {b.wing} {where(b.chord_fraction)} at {b.span:.2f} m" for b in sandbags)
+
+
 def get(configs: dict[int, Configuration], config_id: int) -> Configuration:
     if config_id not in configs:
         raise ConfigurationError(f"unknown configuration {config_id!r}: expected one of {sorted(configs)}")

@@ -31,6 +31,7 @@ SCHEMA: dict[str, dict[str, str]] = {
         "forward_length": "m", "aft_length": "m", "segments": "1",
         "forward_bending_stiffness_factor": "1", "aft_bending_stiffness_factor": "1", "torsion_stiffness_factor": "1",
         "nose_ballast": "kg", "nose_ballast_offset": "m", "centre_ballast": "kg", "centre_ballast_offset": "m",
+        "centre_ballast_x": "m", "wing_mount_heave_stiffness": "N/m", "wing_mount_pitch_stiffness": "N m/rad",
     },
     "tail": {
         "stabiliser_span": "m", "stabiliser_chord": "m", "fin_height": "m", "fin_chord": "m",
@@ -54,6 +55,8 @@ FRACTION_ENTRIES = {
     ("stinger", "gust_span_fraction"), ("stinger", "gust_chord_fraction"),
     ("stinger", "aileron_span_fraction"), ("stinger", "aileron_chord_fraction"),
 }
+# Entries that are positions along an axis, of either sign (checked against the part they sit on).
+SIGNED_ENTRIES = {("fuselage", "centre_ballast_x")}
 # Entries that may be zero (a ballast left off, a damping switched off).
 MAY_BE_ZERO = {
     ("wing", "joint_damping_ratio"), ("wing", "tip_pod_mass"), ("wing", "edge_flange"), ("fuselage", "nose_ballast"),
@@ -142,7 +145,9 @@ def validate(params: Parameters) -> None:
             v = entry.value
             if not math.isfinite(v):
                 raise ParameterError(f"{where}: not finite")
-            if (section, key) in MAY_BE_ZERO:
+            if (section, key) in SIGNED_ENTRIES:
+                pass
+            elif (section, key) in MAY_BE_ZERO:
                 if v < 0:
                     raise ParameterError(f"{where}: must not be negative")
             elif v <= 0:
@@ -161,6 +166,8 @@ def validate(params: Parameters) -> None:
         raise ParameterError(f"{params.source}: [fuselage] centre_width = {f['centre_width']!r} m is narrower than the fuselage")
     if not f["centre_ballast_offset"] <= f["centre_width"] / 2 - 0.03:
         raise ParameterError(f"{params.source}: [fuselage] centre_ballast_offset = {f['centre_ballast_offset']!r} m lies outside the wing box")
+    if not abs(f["centre_ballast_x"]) <= f["centre_length"] / 2 - 0.08:
+        raise ParameterError(f"{params.source}: [fuselage] centre_ballast_x = {f['centre_ballast_x']!r} m puts the ballast blocks outside the wing box")
     t = params["tail"]
     if not t["ballast_offset"] <= t["stabiliser_span"] / 2 - 0.03:
         raise ParameterError(f"{params.source}: [tail] ballast_offset = {t['ballast_offset']!r} m lies off the stabiliser")

@@ -72,7 +72,17 @@ def test_lft_closes_to_the_perturbed_family(models):
 def test_ranks_and_balanced_truncation(models):
     sys6 = models["analytic"].ss()
     r = mm.controllability_observability(sys6)
-    assert r["states"] == 12 and r["controllability_rank"] == 12 and r["observability_rank"] == 12
+    assert r["states"] == 12 and r["observability_rank"] == 12
+    # In the calibrated geometry the aileron stingers (80 % span) sit on a node line of the second
+    # antisymmetric bending mode: its input row is 0.5 % of the first bending's, below the PBH
+    # tolerance, so the ailerons cannot move that mode (no design controls it). The four modes the
+    # 4-mode designs control are controllable, and so is the sixth from the gust stingers.
+    assert r["controllability_rank"] == 10
+    B = models["analytic"].matrices(inputs=("aileron_left", "aileron_right"))[1]
+    assert np.max(np.abs(B[-1])) < 0.01 * np.max(np.abs(B))
+    four = models["analytic"].select(names=models["analytic"].names[:4]).ss()
+    assert mm.controllability_observability(four)["controllability_rank"] == 8
+    assert mm.controllability_observability(models["analytic"].ss(inputs=("gust_left", "gust_right")))["controllability_rank"] == 12
     hsv = mm.hankel_singular_values(sys6)
     assert np.all(np.diff(hsv) <= 1e-12 * hsv[0])
     red = mm.balanced_truncation(sys6, 8)

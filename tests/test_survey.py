@@ -27,27 +27,18 @@ def test_six_table_modes_found_by_shape_in_every_configuration(rows):
         assert names == list(MODE_NAMES)
 
 
-# The calibration targets of issue 2. The present best plausible fit misses them (see the
-# README's "Calibration status"); they stay in the suite as strict expected failures so that
-# the day a model reaches them, the suite says so and the markers must come off.
-CALIBRATION_SHORT = pytest.mark.xfail(strict=True, reason="calibration short of the issue-2 target: "
-                                      "nominal worst error 5.6%, sandbag worst 17.6%, torsion pair order inverted")
-
-
-@CALIBRATION_SHORT
+# The calibration targets of issue 2, on the committed model (the linearised article as stepped).
 def test_nominal_frequencies_within_2pct(rows):
     errs = [r.error_pct for r in rows if r.config == 0]
     assert np.max(np.abs(errs)) <= 2.0, errs
 
 
-@CALIBRATION_SHORT
 def test_sandbag_configurations_within_8pct_and_mean_4pct(rows):
     errs = np.array([r.error_pct for r in rows if r.config > 0])
     assert np.max(np.abs(errs)) <= 8.0, errs
     assert np.mean(np.abs(errs)) <= 4.0, np.mean(np.abs(errs))
 
 
-@CALIBRATION_SHORT
 def test_modes_in_table_order(rows):
     # Within each configuration the table's modes come in the table's frequency order.
     from rig.reference import measured_frequencies_hz

@@ -25,6 +25,7 @@
     <mesh name="fuselage_aft_2" content_type="model/stl" file="fuselage_aft_2.stl" inertia="exact"/>
     <mesh name="stabiliser" content_type="model/stl" file="stabiliser.stl" inertia="exact"/>
     <mesh name="fin" content_type="model/stl" file="fin.stl" inertia="exact"/>
+    <mesh name="wing_carry_through" content_type="model/stl" file="wing_carry_through.stl" inertia="exact"/>
     <mesh name="wing_left_1" content_type="model/stl" file="wing_left_1.stl" inertia="exact"/>
     <mesh name="wing_left_1_le_flange" content_type="model/stl" file="wing_left_1_le_flange.stl" inertia="exact"/>
     <mesh name="wing_left_1_te_flange" content_type="model/stl" file="wing_left_1_te_flange.stl" inertia="exact"/>
@@ -88,10 +89,10 @@
   </asset>
 
   <worldbody>
-    <site name="anchor_fwd_left" size="0.015" pos="0.18 0.05 2.12447"/>
-    <site name="anchor_fwd_right" size="0.015" pos="0.18 -0.05 2.12447"/>
-    <site name="anchor_aft_left" size="0.015" pos="-0.18 0.05 2.12447"/>
-    <site name="anchor_aft_right" size="0.015" pos="-0.18 -0.05 2.12447"/>
+    <site name="anchor_fwd_left" size="0.015" pos="0.18 0.05 2.06092"/>
+    <site name="anchor_fwd_right" size="0.015" pos="0.18 -0.05 2.06092"/>
+    <site name="anchor_aft_left" size="0.015" pos="-0.18 0.05 2.06092"/>
+    <site name="anchor_aft_right" size="0.015" pos="-0.18 -0.05 2.06092"/>
     <body name="fuselage_centre" pos="0 0 1.2">
       <joint name="susp_x" type="slide" axis="1 0 0"/>
       <joint name="susp_y" type="slide" axis="0 1 0"/>
@@ -100,105 +101,110 @@
       <joint name="susp_pitch" axis="0 1 0"/>
       <joint name="susp_yaw"/>
       <geom name="fuselage_centre" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_centre"/>
-      <geom name="centre_ballast_left" size="0.08 0.025 0.0228209" pos="0 0.402862 0" type="box" rgba="0.62 0.64 0.68 1" mass="2.40952"/>
-      <geom name="centre_ballast_right" size="0.08 0.025 0.0228209" pos="0 -0.402862 0" type="box" rgba="0.62 0.64 0.68 1" mass="2.40952"/>
+      <geom name="centre_ballast_left" size="0.08 0.025 0.0592936" pos="0.225819 0.164101 0" type="box" rgba="0.62 0.64 0.68 1" mass="14.9406"/>
+      <geom name="centre_ballast_right" size="0.08 0.025 0.0592936" pos="0.225819 -0.164101 0" type="box" rgba="0.62 0.64 0.68 1" mass="14.9406"/>
       <geom name="leg_fwd_left" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_fwd_left"/>
       <geom name="leg_fwd_right" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_fwd_right"/>
       <geom name="leg_aft_left" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_aft_left"/>
       <geom name="leg_aft_right" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_aft_right"/>
-      <site name="leg_fwd_left_foot" size="0.01" pos="0.18 0.05 0.324466"/>
-      <site name="leg_fwd_right_foot" size="0.01" pos="0.18 -0.05 0.324466"/>
-      <site name="leg_aft_left_foot" size="0.01" pos="-0.18 0.05 0.324466"/>
-      <site name="leg_aft_right_foot" size="0.01" pos="-0.18 -0.05 0.324466"/>
+      <site name="leg_fwd_left_foot" size="0.01" pos="0.18 0.05 0.260918"/>
+      <site name="leg_fwd_right_foot" size="0.01" pos="0.18 -0.05 0.260918"/>
+      <site name="leg_aft_left_foot" size="0.01" pos="-0.18 0.05 0.260918"/>
+      <site name="leg_aft_right_foot" size="0.01" pos="-0.18 -0.05 0.260918"/>
       <body name="fuselage_fwd_1" pos="0.4 0 0">
-        <joint name="fuselage_fwd_1_bending" stiffness="161504" damping="6.85443" axis="0 1 0"/>
-        <joint name="fuselage_fwd_1_torsion" stiffness="12551.3" damping="0.532693" axis="1 0 0"/>
-        <geom name="fuselage_fwd_1" pos="-1.66533e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_1"/>
-        <body name="fuselage_fwd_2" pos="0.418629 0 0">
-          <joint name="fuselage_fwd_2_bending" stiffness="80751.9" damping="3.42722" axis="0 1 0"/>
-          <geom name="fuselage_fwd_2" pos="-1.66533e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_2"/>
-          <geom name="nose_ballast_left" size="0.03 0.02 0.02" pos="0.388629 0.189125 -0.044466" type="box" rgba="0.62 0.64 0.68 1" mass="3.26882"/>
-          <geom name="nose_ballast_right" size="0.03 0.02 0.02" pos="0.388629 -0.189125 -0.044466" type="box" rgba="0.62 0.64 0.68 1" mass="3.26882"/>
+        <joint name="fuselage_fwd_1_bending" stiffness="905627" damping="96.09" axis="0 1 0"/>
+        <joint name="fuselage_fwd_1_torsion" stiffness="46792.6" damping="4.96485" axis="1 0 0"/>
+        <geom name="fuselage_fwd_1" pos="-7.77156e-16 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_1"/>
+        <body name="fuselage_fwd_2" pos="0.295853 0 0">
+          <joint name="fuselage_fwd_2_bending" stiffness="452813" damping="48.045" axis="0 1 0"/>
+          <geom name="fuselage_fwd_2" pos="-7.77156e-16 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_2"/>
+          <geom name="nose_ballast_left" size="0.03 0.02 0.02" pos="0.265853 0.215301 -0.0809185" type="box" rgba="0.62 0.64 0.68 1" mass="3.00018"/>
+          <geom name="nose_ballast_right" size="0.03 0.02 0.02" pos="0.265853 -0.215301 -0.0809185" type="box" rgba="0.62 0.64 0.68 1" mass="3.00018"/>
         </body>
       </body>
       <body name="fuselage_aft_1" pos="-0.4 0 0">
-        <joint name="fuselage_aft_1_bending" stiffness="143890" damping="6.10688" axis="0 1 0"/>
-        <joint name="fuselage_aft_1_torsion" stiffness="11141.1" damping="0.472841" axis="1 0 0"/>
-        <geom name="fuselage_aft_1" pos="1.88738e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_aft_1"/>
-        <body name="fuselage_aft_2" pos="-0.471618 0 0">
-          <joint name="fuselage_aft_2_bending" stiffness="71945" damping="3.05344" axis="0 1 0"/>
-          <geom name="fuselage_aft_2" pos="1.88738e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_aft_2"/>
-          <geom name="stabiliser" pos="2.05391e-15 0 1.35308e-16" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="stabiliser"/>
-          <geom name="fin" pos="9.99201e-16 0 3.88578e-16" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fin"/>
-          <geom name="tail_ballast_left" size="0.03 0.02 0.015" pos="-0.381618 0.159554 -0.041466" type="box" rgba="0.62 0.64 0.68 1" mass="3.15666"/>
-          <geom name="tail_ballast_right" size="0.03 0.02 0.015" pos="-0.381618 -0.159554 -0.041466" type="box" rgba="0.62 0.64 0.68 1" mass="3.15666"/>
+        <joint name="fuselage_aft_1_bending" stiffness="609500" damping="64.67" axis="0 1 0"/>
+        <joint name="fuselage_aft_1_torsion" stiffness="27163.8" damping="2.88217" axis="1 0 0"/>
+        <geom name="fuselage_aft_1" pos="1.33227e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_aft_1"/>
+        <body name="fuselage_aft_2" pos="-0.50964 0 0">
+          <joint name="fuselage_aft_2_bending" stiffness="304750" damping="32.335" axis="0 1 0"/>
+          <geom name="fuselage_aft_2" pos="1.33227e-15 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_aft_2"/>
+          <geom name="stabiliser" pos="2.22045e-15 0 3.33067e-16" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="stabiliser"/>
+          <geom name="fin" pos="1.11022e-15 0 4.996e-16" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fin"/>
+          <geom name="tail_ballast_left" size="0.03 0.02 0.015" pos="-0.41964 0.261331 -0.0779185" type="box" rgba="0.62 0.64 0.68 1" mass="3.70889"/>
+          <geom name="tail_ballast_right" size="0.03 0.02 0.015" pos="-0.41964 -0.261331 -0.0779185" type="box" rgba="0.62 0.64 0.68 1" mass="3.70889"/>
         </body>
       </body>
-      <body name="wing_left_1" pos="0 0.497912 0">
-        <joint name="wing_left_1_bending" stiffness="4976.76" damping="0.21122" axis="1 0 0"/>
-        <joint name="wing_left_1_torsion" stiffness="6960.55" damping="0.295415" axis="0 1 0"/>
-        <geom name="wing_left_1" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1"/>
-        <geom name="wing_left_1_le_flange" pos="-1.38778e-15 -1.8735e-16 1.12757e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1_le_flange"/>
-        <geom name="wing_left_1_te_flange" pos="1.27676e-15 -1.73472e-16 1.04083e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1_te_flange"/>
-        <body name="wing_left_2" pos="0 0.0704838 0">
-          <joint name="wing_left_2_bending" stiffness="2269.94" damping="0.0963391" axis="1 0 0"/>
-          <joint name="wing_left_2_torsion" stiffness="3173.31" damping="0.134679" axis="0 1 0"/>
-          <geom name="wing_left_2" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2"/>
-          <geom name="wing_left_2_le_flange" pos="-1.55431e-15 -2.15106e-16 1.30104e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_le_flange"/>
-          <geom name="wing_left_2_te_flange" pos="1.55431e-15 -2.15106e-16 2.68882e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_te_flange"/>
-          <body name="wing_left_3" pos="0 0.0704838 0">
-            <joint name="wing_left_3_bending" stiffness="2066.15" damping="0.08769" axis="1 0 0"/>
-            <joint name="wing_left_3_torsion" stiffness="2886.95" damping="0.122526" axis="0 1 0"/>
-            <geom name="wing_left_3" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3"/>
-            <geom name="wing_left_3_le_flange" pos="-1.41553e-15 -2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_le_flange"/>
-            <geom name="wing_left_3_te_flange" pos="1.41553e-15 -2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_te_flange"/>
-            <body name="wing_left_4" pos="0 0.0704838 0">
-              <joint name="wing_left_4_bending" stiffness="1876.34" damping="0.0796344" axis="1 0 0"/>
-              <joint name="wing_left_4_torsion" stiffness="2620.26" damping="0.111207" axis="0 1 0"/>
-              <geom name="wing_left_4" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4"/>
-              <geom name="wing_left_4_le_flange" pos="-1.41553e-15 -2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4_le_flange"/>
-              <geom name="wing_left_4_te_flange" pos="1.41553e-15 -2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4_te_flange"/>
-              <body name="wing_left_5" pos="0 0.0704838 0">
-                <joint name="wing_left_5_bending" stiffness="1699.87" damping="0.0721448" axis="1 0 0"/>
-                <joint name="wing_left_5_torsion" stiffness="2372.34" damping="0.100685" axis="0 1 0"/>
-                <geom name="wing_left_5" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5"/>
-                <geom name="wing_left_5_le_flange" pos="-1.38778e-15 -2.01228e-16 1.12757e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_le_flange"/>
-                <geom name="wing_left_5_te_flange" pos="1.27676e-15 -1.8735e-16 -3.03577e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_te_flange"/>
-                <body name="wing_left_6" pos="0 0.0704838 0">
-                  <joint name="wing_left_6_bending" stiffness="1536.1" damping="0.0651941" axis="1 0 0"/>
-                  <joint name="wing_left_6_torsion" stiffness="2142.28" damping="0.0909214" axis="0 1 0"/>
-                  <geom name="wing_left_6" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6"/>
-                  <geom name="wing_left_6_le_flange" pos="-1.44329e-15 -2.15106e-16 3.79471e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_le_flange"/>
-                  <geom name="wing_left_6_te_flange" pos="1.44329e-15 -2.15106e-16 -1.0842e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_te_flange"/>
-                  <site name="gust_left_attach" size="0.006" pos="0.117738 0.0352419 -0.00113763"/>
-                  <body name="wing_left_7" pos="0 0.0704838 0">
-                    <joint name="wing_left_7_bending" stiffness="1384.41" damping="0.0587562" axis="1 0 0"/>
-                    <joint name="wing_left_7_torsion" stiffness="1929.23" damping="0.081879" axis="0 1 0"/>
-                    <geom name="wing_left_7" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7"/>
-                    <geom name="wing_left_7_le_flange" pos="-1.52656e-15 -2.35922e-16 1.25767e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_le_flange"/>
-                    <geom name="wing_left_7_te_flange" pos="1.52656e-15 -2.35922e-16 2.53703e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_te_flange"/>
-                    <body name="wing_left_8" pos="0 0.0704838 0">
-                      <joint name="wing_left_8_bending" stiffness="1244.2" damping="0.0528054" axis="1 0 0"/>
-                      <joint name="wing_left_8_torsion" stiffness="1732.32" damping="0.073522" axis="0 1 0"/>
-                      <geom name="wing_left_8" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8"/>
-                      <geom name="wing_left_8_le_flange" pos="-1.41553e-15 -2.15106e-16 -1.34441e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8_le_flange"/>
-                      <geom name="wing_left_8_te_flange" pos="1.41553e-15 -2.15106e-16 2.42861e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8_te_flange"/>
-                      <body name="wing_left_9" pos="0 0.0704838 0">
-                        <joint name="wing_left_9_bending" stiffness="1114.87" damping="0.0473167" axis="1 0 0"/>
-                        <joint name="wing_left_9_torsion" stiffness="1550.74" damping="0.0658154" axis="0 1 0"/>
-                        <geom name="wing_left_9" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9"/>
-                        <geom name="wing_left_9_le_flange" pos="-1.38778e-15 -2.15106e-16 1.14925e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9_le_flange"/>
-                        <geom name="wing_left_9_te_flange" pos="1.38778e-15 -2.15106e-16 1.14925e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9_te_flange"/>
-                        <site name="aileron_left_attach" size="0.006" pos="-0.157204 0 -0.00105576"/>
-                        <body name="wing_left_10" pos="0 0.0704838 0">
-                          <joint name="wing_left_10_bending" stiffness="995.861" damping="0.0422657" axis="1 0 0"/>
-                          <joint name="wing_left_10_torsion" stiffness="1383.67" damping="0.0587249" axis="0 1 0"/>
-                          <geom name="wing_left_10" pos="0 -2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10"/>
-                          <geom name="wing_left_10_le_flange" pos="-1.36002e-15 -2.15106e-16 1.12757e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10_le_flange"/>
-                          <geom name="wing_left_10_te_flange" pos="1.249e-15 -2.01228e-16 1.04083e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10_te_flange"/>
-                          <geom name="tip_pod_left" size="0.02 0.015 0.01" pos="0 0.0554838 0.0109903" type="box" rgba="0.62 0.64 0.68 1" mass="0.0295248"/>
-                          <site name="accel_1" size="0.008" pos="0.200858 0.0554838 0.0129903" rgba="0.1 0.4 0.9 1"/>
-                          <site name="accel_2" size="0.008" pos="-0.200858 0.0554838 0.0129903" rgba="0.1 0.4 0.9 1"/>
+      <body name="wing_carry_through">
+        <joint name="fuselage_wing_mount_heave" type="slide" stiffness="200000" damping="21.2207"/>
+        <joint name="fuselage_wing_mount_pitch" stiffness="5521.4" damping="0.585839" axis="0 1 0"/>
+        <geom name="wing_carry_through" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_carry_through"/>
+        <body name="wing_left_1" pos="0 0.194102 0">
+          <joint name="wing_left_1_bending" stiffness="3298.26" damping="0.349957" axis="1 0 0"/>
+          <joint name="wing_left_1_torsion" stiffness="4621.99" damping="0.490408" axis="0 1 0"/>
+          <geom name="wing_left_1" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1"/>
+          <geom name="wing_left_1_le_flange" pos="-1.249e-15 -1.80411e-16 -1.73472e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1_le_flange"/>
+          <geom name="wing_left_1_te_flange" pos="1.249e-15 -1.80411e-16 1.01915e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_1_te_flange"/>
+          <body name="wing_left_2" pos="0 0.0627378 0">
+            <joint name="wing_left_2_bending" stiffness="1524.5" damping="0.161754" axis="1 0 0"/>
+            <joint name="wing_left_2_torsion" stiffness="2135.68" damping="0.226602" axis="0 1 0"/>
+            <geom name="wing_left_2" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2"/>
+            <geom name="wing_left_2_le_flange" pos="-1.13798e-15 -1.66533e-16 -2.60209e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_le_flange"/>
+            <geom name="wing_left_2_te_flange" pos="1.13798e-15 -1.66533e-16 3.31766e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_te_flange"/>
+            <body name="wing_left_3" pos="0 0.0627378 0">
+              <joint name="wing_left_3_bending" stiffness="1406.32" damping="0.149215" axis="1 0 0"/>
+              <joint name="wing_left_3_torsion" stiffness="1969.46" damping="0.208966" axis="0 1 0"/>
+              <geom name="wing_left_3" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3"/>
+              <geom name="wing_left_3_le_flange" pos="-1.13798e-15 -1.66533e-16 9.1073e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_le_flange"/>
+              <geom name="wing_left_3_te_flange" pos="1.05471e-15 -1.52656e-16 8.45678e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_te_flange"/>
+              <body name="wing_left_4" pos="0 0.0627378 0">
+                <joint name="wing_left_4_bending" stiffness="1294.43" damping="0.137343" axis="1 0 0"/>
+                <joint name="wing_left_4_torsion" stiffness="1812.09" damping="0.192269" axis="0 1 0"/>
+                <geom name="wing_left_4" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4"/>
+                <geom name="wing_left_4_le_flange" pos="-1.05471e-15 -1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4_le_flange"/>
+                <geom name="wing_left_4_te_flange" pos="1.05471e-15 -1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4_te_flange"/>
+                <body name="wing_left_5" pos="0 0.0627378 0">
+                  <joint name="wing_left_5_bending" stiffness="1188.65" damping="0.126119" axis="1 0 0"/>
+                  <joint name="wing_left_5_torsion" stiffness="1663.34" damping="0.176486" axis="0 1 0"/>
+                  <geom name="wing_left_5" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5"/>
+                  <geom name="wing_left_5_le_flange" pos="-1.249e-15 -1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_le_flange"/>
+                  <geom name="wing_left_5_te_flange" pos="1.249e-15 -1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_te_flange"/>
+                  <body name="wing_left_6" pos="0 0.0627378 0">
+                    <joint name="wing_left_6_bending" stiffness="1088.8" damping="0.115526" axis="1 0 0"/>
+                    <joint name="wing_left_6_torsion" stiffness="1522.96" damping="0.161592" axis="0 1 0"/>
+                    <geom name="wing_left_6" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6"/>
+                    <geom name="wing_left_6_le_flange" pos="-1.13798e-15 -1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_le_flange"/>
+                    <geom name="wing_left_6_te_flange" pos="1.13798e-15 -1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_te_flange"/>
+                    <site name="gust_left_attach" size="0.006" pos="0.107606 0.0313689 -0.00100909"/>
+                    <body name="wing_left_7" pos="0 0.0627378 0">
+                      <joint name="wing_left_7_bending" stiffness="994.728" damping="0.105544" axis="1 0 0"/>
+                      <joint name="wing_left_7_torsion" stiffness="1390.72" damping="0.14756" axis="0 1 0"/>
+                      <geom name="wing_left_7" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7"/>
+                      <geom name="wing_left_7_le_flange" pos="-1.249e-15 -1.80411e-16 2.12504e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_le_flange"/>
+                      <geom name="wing_left_7_te_flange" pos="1.249e-15 -1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_te_flange"/>
+                      <body name="wing_left_8" pos="0 0.0627378 0">
+                        <joint name="wing_left_8_bending" stiffness="906.248" damping="0.0961559" axis="1 0 0"/>
+                        <joint name="wing_left_8_torsion" stiffness="1266.35" damping="0.134364" axis="0 1 0"/>
+                        <geom name="wing_left_8" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8"/>
+                        <geom name="wing_left_8_le_flange" pos="-1.13798e-15 -1.66533e-16 -3.46945e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8_le_flange"/>
+                        <geom name="wing_left_8_te_flange" pos="1.13798e-15 -1.66533e-16 3.23092e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8_te_flange"/>
+                        <body name="wing_left_9" pos="0 0.0627378 0">
+                          <joint name="wing_left_9_bending" stiffness="823.191" damping="0.0873433" axis="1 0 0"/>
+                          <joint name="wing_left_9_torsion" stiffness="1149.64" damping="0.12198" axis="0 1 0"/>
+                          <geom name="wing_left_9" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9"/>
+                          <geom name="wing_left_9_le_flange" pos="-1.13798e-15 -1.66533e-16 -3.68629e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9_le_flange"/>
+                          <geom name="wing_left_9_te_flange" pos="1.13798e-15 -1.66533e-16 3.20924e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9_te_flange"/>
+                          <site name="aileron_left_attach" size="0.006" pos="-0.150649 0 -0.000932706"/>
+                          <body name="wing_left_10" pos="0 0.0627378 0">
+                            <joint name="wing_left_10_bending" stiffness="745.386" damping="0.0790879" axis="1 0 0"/>
+                            <joint name="wing_left_10_torsion" stiffness="1040.32" damping="0.110381" axis="0 1 0"/>
+                            <geom name="wing_left_10" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10"/>
+                            <geom name="wing_left_10_le_flange" pos="-9.4369e-16 -1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10_le_flange"/>
+                            <geom name="wing_left_10_te_flange" pos="9.4369e-16 -1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10_te_flange"/>
+                            <geom name="tip_pod_left" size="0.02 0.015 0.01" pos="0 0.0477378 0.0108716" type="box" rgba="0.62 0.64 0.68 1" mass="0.000325003"/>
+                            <site name="accel_1" size="0.008" pos="0.200213 0.0477378 0.0128716" rgba="0.1 0.4 0.9 1"/>
+                            <site name="accel_2" size="0.008" pos="-0.200213 0.0477378 0.0128716" rgba="0.1 0.4 0.9 1"/>
+                          </body>
                         </body>
                       </body>
                     </body>
@@ -208,72 +214,72 @@
             </body>
           </body>
         </body>
-      </body>
-      <body name="wing_right_1" pos="0 -0.497912 0">
-        <joint name="wing_right_1_bending" stiffness="4976.76" damping="0.21122" axis="1 0 0"/>
-        <joint name="wing_right_1_torsion" stiffness="6960.55" damping="0.295415" axis="0 1 0"/>
-        <geom name="wing_right_1" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1"/>
-        <geom name="wing_right_1_le_flange" pos="-1.38778e-15 1.8735e-16 1.12757e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1_le_flange"/>
-        <geom name="wing_right_1_te_flange" pos="1.27676e-15 1.73472e-16 1.04083e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1_te_flange"/>
-        <body name="wing_right_2" pos="0 -0.0704838 0">
-          <joint name="wing_right_2_bending" stiffness="2269.94" damping="0.0963391" axis="1 0 0"/>
-          <joint name="wing_right_2_torsion" stiffness="3173.31" damping="0.134679" axis="0 1 0"/>
-          <geom name="wing_right_2" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2"/>
-          <geom name="wing_right_2_le_flange" pos="-1.55431e-15 2.15106e-16 -8.67362e-19" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_le_flange"/>
-          <geom name="wing_right_2_te_flange" pos="1.55431e-15 2.15106e-16 1.30104e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_te_flange"/>
-          <body name="wing_right_3" pos="0 -0.0704838 0">
-            <joint name="wing_right_3_bending" stiffness="2066.15" damping="0.08769" axis="1 0 0"/>
-            <joint name="wing_right_3_torsion" stiffness="2886.95" damping="0.122526" axis="0 1 0"/>
-            <geom name="wing_right_3" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3"/>
-            <geom name="wing_right_3_le_flange" pos="-1.41553e-15 2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_le_flange"/>
-            <geom name="wing_right_3_te_flange" pos="1.41553e-15 2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_te_flange"/>
-            <body name="wing_right_4" pos="0 -0.0704838 0">
-              <joint name="wing_right_4_bending" stiffness="1876.34" damping="0.0796344" axis="1 0 0"/>
-              <joint name="wing_right_4_torsion" stiffness="2620.26" damping="0.111207" axis="0 1 0"/>
-              <geom name="wing_right_4" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4"/>
-              <geom name="wing_right_4_le_flange" pos="-1.41553e-15 2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4_le_flange"/>
-              <geom name="wing_right_4_te_flange" pos="1.41553e-15 2.01228e-16 1.17094e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4_te_flange"/>
-              <body name="wing_right_5" pos="0 -0.0704838 0">
-                <joint name="wing_right_5_bending" stiffness="1699.87" damping="0.0721448" axis="1 0 0"/>
-                <joint name="wing_right_5_torsion" stiffness="2372.34" damping="0.100685" axis="0 1 0"/>
-                <geom name="wing_right_5" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5"/>
-                <geom name="wing_right_5_le_flange" pos="-1.38778e-15 2.01228e-16 2.47198e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_le_flange"/>
-                <geom name="wing_right_5_te_flange" pos="1.27676e-15 1.8735e-16 1.04083e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_te_flange"/>
-                <body name="wing_right_6" pos="0 -0.0704838 0">
-                  <joint name="wing_right_6_bending" stiffness="1536.1" damping="0.0651941" axis="1 0 0"/>
-                  <joint name="wing_right_6_torsion" stiffness="2142.28" damping="0.0909214" axis="0 1 0"/>
-                  <geom name="wing_right_6" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6"/>
-                  <geom name="wing_right_6_le_flange" pos="-1.44329e-15 2.15106e-16 2.49366e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_le_flange"/>
-                  <geom name="wing_right_6_te_flange" pos="1.44329e-15 2.15106e-16 -1.40946e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_te_flange"/>
-                  <site name="gust_right_attach" size="0.006" pos="0.117738 -0.0352419 -0.00113763"/>
-                  <body name="wing_right_7" pos="0 -0.0704838 0">
-                    <joint name="wing_right_7_bending" stiffness="1384.41" damping="0.0587562" axis="1 0 0"/>
-                    <joint name="wing_right_7_torsion" stiffness="1929.23" damping="0.081879" axis="0 1 0"/>
-                    <geom name="wing_right_7" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7"/>
-                    <geom name="wing_right_7_le_flange" pos="-1.52656e-15 2.35922e-16 -2.1684e-19" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_le_flange"/>
-                    <geom name="wing_right_7_te_flange" pos="1.52656e-15 2.35922e-16 1.25767e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_te_flange"/>
-                    <body name="wing_right_8" pos="0 -0.0704838 0">
-                      <joint name="wing_right_8_bending" stiffness="1244.2" damping="0.0528054" axis="1 0 0"/>
-                      <joint name="wing_right_8_torsion" stiffness="1732.32" damping="0.073522" axis="0 1 0"/>
-                      <geom name="wing_right_8" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8"/>
-                      <geom name="wing_right_8_le_flange" pos="-1.41553e-15 2.15106e-16 -8.67362e-19" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8_le_flange"/>
-                      <geom name="wing_right_8_te_flange" pos="1.41553e-15 2.15106e-16 3.68629e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8_te_flange"/>
-                      <body name="wing_right_9" pos="0 -0.0704838 0">
-                        <joint name="wing_right_9_bending" stiffness="1114.87" damping="0.0473167" axis="1 0 0"/>
-                        <joint name="wing_right_9_torsion" stiffness="1550.74" damping="0.0658154" axis="0 1 0"/>
-                        <geom name="wing_right_9" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9"/>
-                        <geom name="wing_right_9_le_flange" pos="-1.38778e-15 2.15106e-16 1.14925e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9_le_flange"/>
-                        <geom name="wing_right_9_te_flange" pos="1.38778e-15 2.15106e-16 1.14925e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9_te_flange"/>
-                        <site name="aileron_right_attach" size="0.006" pos="-0.157204 0 -0.00105576"/>
-                        <body name="wing_right_10" pos="0 -0.0704838 0">
-                          <joint name="wing_right_10_bending" stiffness="995.861" damping="0.0422657" axis="1 0 0"/>
-                          <joint name="wing_right_10_torsion" stiffness="1383.67" damping="0.0587249" axis="0 1 0"/>
-                          <geom name="wing_right_10" pos="0 2.77556e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10"/>
-                          <geom name="wing_right_10_le_flange" pos="-1.249e-15 2.01228e-16 1.04083e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10_le_flange"/>
-                          <geom name="wing_right_10_te_flange" pos="1.36002e-15 2.15106e-16 1.12757e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10_te_flange"/>
-                          <geom name="tip_pod_right" size="0.02 0.015 0.01" pos="0 -0.0554838 0.0109903" type="box" rgba="0.62 0.64 0.68 1" mass="0.0295248"/>
-                          <site name="accel_3" size="0.008" pos="0.200858 -0.0554838 0.0129903" rgba="0.1 0.4 0.9 1"/>
-                          <site name="accel_4" size="0.008" pos="-0.200858 -0.0554838 0.0129903" rgba="0.1 0.4 0.9 1"/>
+        <body name="wing_right_1" pos="0 -0.194102 0">
+          <joint name="wing_right_1_bending" stiffness="3298.26" damping="0.349957" axis="1 0 0"/>
+          <joint name="wing_right_1_torsion" stiffness="4621.99" damping="0.490408" axis="0 1 0"/>
+          <geom name="wing_right_1" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1"/>
+          <geom name="wing_right_1_le_flange" pos="-1.249e-15 1.80411e-16 1.01915e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1_le_flange"/>
+          <geom name="wing_right_1_te_flange" pos="1.33227e-15 1.94289e-16 2.29851e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_1_te_flange"/>
+          <body name="wing_right_2" pos="0 -0.0627378 0">
+            <joint name="wing_right_2_bending" stiffness="1524.5" damping="0.161754" axis="1 0 0"/>
+            <joint name="wing_right_2_torsion" stiffness="2135.68" damping="0.226602" axis="0 1 0"/>
+            <geom name="wing_right_2" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2"/>
+            <geom name="wing_right_2_le_flange" pos="-1.249e-15 1.80411e-16 -1.36609e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_le_flange"/>
+            <geom name="wing_right_2_te_flange" pos="1.249e-15 1.80411e-16 2.21177e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_te_flange"/>
+            <body name="wing_right_3" pos="0 -0.0627378 0">
+              <joint name="wing_right_3_bending" stiffness="1406.32" damping="0.149215" axis="1 0 0"/>
+              <joint name="wing_right_3_torsion" stiffness="1969.46" damping="0.208966" axis="0 1 0"/>
+              <geom name="wing_right_3" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3"/>
+              <geom name="wing_right_3_le_flange" pos="-1.13798e-15 1.66533e-16 9.1073e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_le_flange"/>
+              <geom name="wing_right_3_te_flange" pos="1.05471e-15 1.52656e-16 8.45678e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_te_flange"/>
+              <body name="wing_right_4" pos="0 -0.0627378 0">
+                <joint name="wing_right_4_bending" stiffness="1294.43" damping="0.137343" axis="1 0 0"/>
+                <joint name="wing_right_4_torsion" stiffness="1812.09" damping="0.192269" axis="0 1 0"/>
+                <geom name="wing_right_4" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4"/>
+                <geom name="wing_right_4_le_flange" pos="-1.05471e-15 1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4_le_flange"/>
+                <geom name="wing_right_4_te_flange" pos="1.05471e-15 1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4_te_flange"/>
+                <body name="wing_right_5" pos="0 -0.0627378 0">
+                  <joint name="wing_right_5_bending" stiffness="1188.65" damping="0.126119" axis="1 0 0"/>
+                  <joint name="wing_right_5_torsion" stiffness="1663.34" damping="0.176486" axis="0 1 0"/>
+                  <geom name="wing_right_5" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5"/>
+                  <geom name="wing_right_5_le_flange" pos="-1.249e-15 1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_le_flange"/>
+                  <geom name="wing_right_5_te_flange" pos="1.249e-15 1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_te_flange"/>
+                  <body name="wing_right_6" pos="0 -0.0627378 0">
+                    <joint name="wing_right_6_bending" stiffness="1088.8" damping="0.115526" axis="1 0 0"/>
+                    <joint name="wing_right_6_torsion" stiffness="1522.96" damping="0.161592" axis="0 1 0"/>
+                    <geom name="wing_right_6" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6"/>
+                    <geom name="wing_right_6_le_flange" pos="-1.13798e-15 1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_le_flange"/>
+                    <geom name="wing_right_6_te_flange" pos="1.249e-15 1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_te_flange"/>
+                    <site name="gust_right_attach" size="0.006" pos="0.107606 -0.0313689 -0.00100909"/>
+                    <body name="wing_right_7" pos="0 -0.0627378 0">
+                      <joint name="wing_right_7_bending" stiffness="994.728" damping="0.105544" axis="1 0 0"/>
+                      <joint name="wing_right_7_torsion" stiffness="1390.72" damping="0.14756" axis="0 1 0"/>
+                      <geom name="wing_right_7" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7"/>
+                      <geom name="wing_right_7_le_flange" pos="-1.249e-15 1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_le_flange"/>
+                      <geom name="wing_right_7_te_flange" pos="1.13798e-15 1.66533e-16 -3.46945e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_te_flange"/>
+                      <body name="wing_right_8" pos="0 -0.0627378 0">
+                        <joint name="wing_right_8_bending" stiffness="906.248" damping="0.0961559" axis="1 0 0"/>
+                        <joint name="wing_right_8_torsion" stiffness="1266.35" damping="0.134364" axis="0 1 0"/>
+                        <geom name="wing_right_8" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8"/>
+                        <geom name="wing_right_8_le_flange" pos="-1.13798e-15 1.66533e-16 -1.53957e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8_le_flange"/>
+                        <geom name="wing_right_8_te_flange" pos="1.13798e-15 1.66533e-16 2.0383e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8_te_flange"/>
+                        <body name="wing_right_9" pos="0 -0.0627378 0">
+                          <joint name="wing_right_9_bending" stiffness="823.191" damping="0.0873433" axis="1 0 0"/>
+                          <joint name="wing_right_9_torsion" stiffness="1149.64" damping="0.12198" axis="0 1 0"/>
+                          <geom name="wing_right_9" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9"/>
+                          <geom name="wing_right_9_le_flange" pos="-1.13798e-15 1.66533e-16 -1.56125e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9_le_flange"/>
+                          <geom name="wing_right_9_te_flange" pos="1.249e-15 1.80411e-16 2.08167e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9_te_flange"/>
+                          <site name="aileron_right_attach" size="0.006" pos="-0.150649 0 -0.000932706"/>
+                          <body name="wing_right_10" pos="0 -0.0627378 0">
+                            <joint name="wing_right_10_bending" stiffness="745.386" damping="0.0790879" axis="1 0 0"/>
+                            <joint name="wing_right_10_torsion" stiffness="1040.32" damping="0.110381" axis="0 1 0"/>
+                            <geom name="wing_right_10" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10"/>
+                            <geom name="wing_right_10_le_flange" pos="-9.4369e-16 1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10_le_flange"/>
+                            <geom name="wing_right_10_te_flange" pos="9.4369e-16 1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10_te_flange"/>
+                            <geom name="tip_pod_right" size="0.02 0.015 0.01" pos="0 -0.0477378 0.0108716" type="box" rgba="0.62 0.64 0.68 1" mass="0.000325003"/>
+                            <site name="accel_3" size="0.008" pos="0.200213 -0.0477378 0.0128716" rgba="0.1 0.4 0.9 1"/>
+                            <site name="accel_4" size="0.008" pos="-0.200213 -0.0477378 0.0128716" rgba="0.1 0.4 0.9 1"/>
+                          </body>
                         </body>
                       </body>
                     </body>
@@ -285,34 +291,34 @@
         </body>
       </body>
     </body>
-    <body name="gust_left_housing" pos="0.117735 0.885463 1.03197">
+    <body name="gust_left_housing" pos="0.107605 0.539066 1.0324">
       <geom name="gust_left_housing" size="0.025 0.05" pos="0 0 -0.05" type="cylinder" rgba="0.15 0.15 0.18 1" mass="1"/>
     </body>
-    <body name="gust_left_armature" pos="0.117735 0.885463 1.09197">
+    <body name="gust_left_armature" pos="0.107605 0.539066 1.0924">
       <joint name="gust_left_armature" type="slide" range="-0.00635 0.00635" damping="2" limited="false"/>
       <geom name="gust_left_armature" size="0.012 0.03" pos="0 0 -0.03" type="cylinder" rgba="0.75 0.45 0.1 1" mass="0.09"/>
       <site name="gust_left_rod"/>
     </body>
-    <body name="aileron_left_housing" pos="-0.157206 1.06158 1.02629">
+    <body name="aileron_left_housing" pos="-0.15065 0.69583 1.02748">
       <geom name="aileron_left_housing" size="0.025 0.05" pos="0 0 -0.05" type="cylinder" rgba="0.15 0.15 0.18 1" mass="1"/>
     </body>
-    <body name="aileron_left_armature" pos="-0.157206 1.06158 1.08629">
+    <body name="aileron_left_armature" pos="-0.15065 0.69583 1.08748">
       <joint name="aileron_left_armature" type="slide" range="-0.00635 0.00635" damping="2" limited="false"/>
       <geom name="aileron_left_armature" size="0.012 0.03" pos="0 0 -0.03" type="cylinder" rgba="0.75 0.45 0.1 1" mass="0.09"/>
       <site name="aileron_left_rod"/>
     </body>
-    <body name="gust_right_housing" pos="0.117735 -0.885463 1.03197">
+    <body name="gust_right_housing" pos="0.107605 -0.539066 1.0324">
       <geom name="gust_right_housing" size="0.025 0.05" pos="0 0 -0.05" type="cylinder" rgba="0.15 0.15 0.18 1" mass="1"/>
     </body>
-    <body name="gust_right_armature" pos="0.117735 -0.885463 1.09197">
+    <body name="gust_right_armature" pos="0.107605 -0.539066 1.0924">
       <joint name="gust_right_armature" type="slide" range="-0.00635 0.00635" damping="2" limited="false"/>
       <geom name="gust_right_armature" size="0.012 0.03" pos="0 0 -0.03" type="cylinder" rgba="0.75 0.45 0.1 1" mass="0.09"/>
       <site name="gust_right_rod"/>
     </body>
-    <body name="aileron_right_housing" pos="-0.157206 -1.06158 1.02629">
+    <body name="aileron_right_housing" pos="-0.15065 -0.69583 1.02748">
       <geom name="aileron_right_housing" size="0.025 0.05" pos="0 0 -0.05" type="cylinder" rgba="0.15 0.15 0.18 1" mass="1"/>
     </body>
-    <body name="aileron_right_armature" pos="-0.157206 -1.06158 1.08629">
+    <body name="aileron_right_armature" pos="-0.15065 -0.69583 1.08748">
       <joint name="aileron_right_armature" type="slide" range="-0.00635 0.00635" damping="2" limited="false"/>
       <geom name="aileron_right_armature" size="0.012 0.03" pos="0 0 -0.03" type="cylinder" rgba="0.75 0.45 0.1 1" mass="0.09"/>
       <site name="aileron_right_rod"/>
@@ -320,373 +326,371 @@
   </worldbody>
 
   <tendon>
-    <spatial name="spring_fwd_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.428734">
+    <spatial name="spring_fwd_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.353401">
       <site site="anchor_fwd_left"/>
       <site site="leg_fwd_left_foot"/>
     </spatial>
-    <spatial name="spring_fwd_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.428734">
+    <spatial name="spring_fwd_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.353401">
       <site site="anchor_fwd_right"/>
       <site site="leg_fwd_right_foot"/>
     </spatial>
-    <spatial name="spring_aft_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.264996">
+    <spatial name="spring_aft_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.224877">
       <site site="anchor_aft_left"/>
       <site site="leg_aft_left_foot"/>
     </spatial>
-    <spatial name="spring_aft_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.264996">
+    <spatial name="spring_aft_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.224877">
       <site site="anchor_aft_right"/>
       <site site="leg_aft_right_foot"/>
     </spatial>
-    <spatial name="stinger_gust_left" rgba="0.85 0.85 0.2 1" springlength="0.106896">
+    <spatial name="stinger_gust_left" rgba="0.85 0.85 0.2 1" springlength="0.106594">
       <site site="gust_left_rod"/>
       <site site="gust_left_attach"/>
     </spatial>
-    <spatial name="stinger_aileron_left" rgba="0.85 0.85 0.2 1" springlength="0.112655">
+    <spatial name="stinger_aileron_left" rgba="0.85 0.85 0.2 1" springlength="0.111588">
       <site site="aileron_left_rod"/>
       <site site="aileron_left_attach"/>
     </spatial>
-    <spatial name="stinger_gust_right" rgba="0.85 0.85 0.2 1" springlength="0.106896">
+    <spatial name="stinger_gust_right" rgba="0.85 0.85 0.2 1" springlength="0.106594">
       <site site="gust_right_rod"/>
       <site site="gust_right_attach"/>
     </spatial>
-    <spatial name="stinger_aileron_right" rgba="0.85 0.85 0.2 1" springlength="0.112655">
+    <spatial name="stinger_aileron_right" rgba="0.85 0.85 0.2 1" springlength="0.111588">
       <site site="aileron_right_rod"/>
       <site site="aileron_right_attach"/>
     </spatial>
-    <fixed name="modal_damper_bending_1_sym" damping="6.76975" springlength="0">
-      <joint joint="susp_x" coef="0.00199566"/>
-      <joint joint="susp_y" coef="-5.29937e-12"/>
-      <joint joint="susp_z" coef="-0.220232"/>
-      <joint joint="susp_roll" coef="1.72165e-12"/>
-      <joint joint="susp_pitch" coef="-0.00544134"/>
-      <joint joint="susp_yaw" coef="1.60881e-12"/>
-      <joint joint="fuselage_fwd_1_bending" coef="0.368241"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.162304"/>
-      <joint joint="fuselage_aft_1_bending" coef="-0.38846"/>
-      <joint joint="fuselage_aft_2_bending" coef="-0.16021"/>
-      <joint joint="wing_left_1_bending" coef="0.591055"/>
-      <joint joint="wing_left_1_torsion" coef="0.00187049"/>
-      <joint joint="wing_left_2_bending" coef="0.514645"/>
-      <joint joint="wing_left_2_torsion" coef="0.00175657"/>
-      <joint joint="wing_left_3_bending" coef="0.436398"/>
-      <joint joint="wing_left_3_torsion" coef="0.00162298"/>
-      <joint joint="wing_left_4_bending" coef="0.35767"/>
-      <joint joint="wing_left_4_torsion" coef="0.00147162"/>
-      <joint joint="wing_left_5_bending" coef="0.280451"/>
-      <joint joint="wing_left_5_torsion" coef="0.00130436"/>
-      <joint joint="wing_left_6_bending" coef="0.207205"/>
-      <joint joint="wing_left_6_torsion" coef="0.00112307"/>
-      <joint joint="wing_left_7_bending" coef="0.140704"/>
-      <joint joint="wing_left_7_torsion" coef="0.000929593"/>
-      <joint joint="wing_left_8_bending" coef="0.083864"/>
-      <joint joint="wing_left_8_torsion" coef="0.000714609"/>
-      <joint joint="wing_left_9_bending" coef="0.0396034"/>
-      <joint joint="wing_left_9_torsion" coef="0.000480651"/>
-      <joint joint="wing_left_10_bending" coef="0.0107122"/>
-      <joint joint="wing_left_10_torsion" coef="0.000230248"/>
-      <joint joint="wing_right_1_bending" coef="-0.591055"/>
-      <joint joint="wing_right_1_torsion" coef="0.00187049"/>
-      <joint joint="wing_right_2_bending" coef="-0.514645"/>
-      <joint joint="wing_right_2_torsion" coef="0.00175657"/>
-      <joint joint="wing_right_3_bending" coef="-0.436398"/>
-      <joint joint="wing_right_3_torsion" coef="0.00162298"/>
-      <joint joint="wing_right_4_bending" coef="-0.35767"/>
-      <joint joint="wing_right_4_torsion" coef="0.00147162"/>
-      <joint joint="wing_right_5_bending" coef="-0.280451"/>
-      <joint joint="wing_right_5_torsion" coef="0.00130436"/>
-      <joint joint="wing_right_6_bending" coef="-0.207205"/>
-      <joint joint="wing_right_6_torsion" coef="0.00112307"/>
-      <joint joint="wing_right_7_bending" coef="-0.140704"/>
-      <joint joint="wing_right_7_torsion" coef="0.000929593"/>
-      <joint joint="wing_right_8_bending" coef="-0.083864"/>
-      <joint joint="wing_right_8_torsion" coef="0.000714609"/>
-      <joint joint="wing_right_9_bending" coef="-0.0396034"/>
-      <joint joint="wing_right_9_torsion" coef="0.000480651"/>
-      <joint joint="wing_right_10_bending" coef="-0.0107122"/>
-      <joint joint="wing_right_10_torsion" coef="0.000230248"/>
-      <joint joint="gust_left_armature" coef="0.017364"/>
-      <joint joint="aileron_left_armature" coef="0.0375699"/>
-      <joint joint="gust_right_armature" coef="0.017364"/>
-      <joint joint="aileron_right_armature" coef="0.0375699"/>
+    <fixed name="modal_damper_bending_1_sym" damping="6.60108" springlength="0">
+      <joint joint="susp_x" coef="0.000984057"/>
+      <joint joint="susp_z" coef="-0.20615"/>
+      <joint joint="susp_roll" coef="-4.60148e-12"/>
+      <joint joint="susp_pitch" coef="-0.00751897"/>
+      <joint joint="fuselage_fwd_1_bending" coef="0.150591"/>
+      <joint joint="fuselage_fwd_2_bending" coef="0.0653999"/>
+      <joint joint="fuselage_aft_1_bending" coef="-0.345383"/>
+      <joint joint="fuselage_aft_2_bending" coef="-0.141886"/>
+      <joint joint="fuselage_wing_mount_heave" coef="1.93811"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="0.00342837"/>
+      <joint joint="wing_left_1_bending" coef="0.467169"/>
+      <joint joint="wing_left_1_torsion" coef="0.00158357"/>
+      <joint joint="wing_left_2_bending" coef="0.40392"/>
+      <joint joint="wing_left_2_torsion" coef="0.00153034"/>
+      <joint joint="wing_left_3_bending" coef="0.340393"/>
+      <joint joint="wing_left_3_torsion" coef="0.00145611"/>
+      <joint joint="wing_left_4_bending" coef="0.277474"/>
+      <joint joint="wing_left_4_torsion" coef="0.00136053"/>
+      <joint joint="wing_left_5_bending" coef="0.216509"/>
+      <joint joint="wing_left_5_torsion" coef="0.00124336"/>
+      <joint joint="wing_left_6_bending" coef="0.159207"/>
+      <joint joint="wing_left_6_torsion" coef="0.00110441"/>
+      <joint joint="wing_left_7_bending" coef="0.107533"/>
+      <joint joint="wing_left_7_torsion" coef="0.000943553"/>
+      <joint joint="wing_left_8_bending" coef="0.0636122"/>
+      <joint joint="wing_left_8_torsion" coef="0.000748684"/>
+      <joint joint="wing_left_9_bending" coef="0.029628"/>
+      <joint joint="wing_left_9_torsion" coef="0.000519577"/>
+      <joint joint="wing_left_10_bending" coef="0.00773699"/>
+      <joint joint="wing_left_10_torsion" coef="0.000256201"/>
+      <joint joint="wing_right_1_bending" coef="-0.467169"/>
+      <joint joint="wing_right_1_torsion" coef="0.00158357"/>
+      <joint joint="wing_right_2_bending" coef="-0.40392"/>
+      <joint joint="wing_right_2_torsion" coef="0.00153034"/>
+      <joint joint="wing_right_3_bending" coef="-0.340393"/>
+      <joint joint="wing_right_3_torsion" coef="0.00145611"/>
+      <joint joint="wing_right_4_bending" coef="-0.277474"/>
+      <joint joint="wing_right_4_torsion" coef="0.00136053"/>
+      <joint joint="wing_right_5_bending" coef="-0.216509"/>
+      <joint joint="wing_right_5_torsion" coef="0.00124336"/>
+      <joint joint="wing_right_6_bending" coef="-0.159207"/>
+      <joint joint="wing_right_6_torsion" coef="0.00110441"/>
+      <joint joint="wing_right_7_bending" coef="-0.107533"/>
+      <joint joint="wing_right_7_torsion" coef="0.000943553"/>
+      <joint joint="wing_right_8_bending" coef="-0.0636122"/>
+      <joint joint="wing_right_8_torsion" coef="0.000748684"/>
+      <joint joint="wing_right_9_bending" coef="-0.029628"/>
+      <joint joint="wing_right_9_torsion" coef="0.000519577"/>
+      <joint joint="wing_right_10_bending" coef="-0.00773699"/>
+      <joint joint="wing_right_10_torsion" coef="0.000256201"/>
+      <joint joint="gust_left_armature" coef="0.022036"/>
+      <joint joint="aileron_left_armature" coef="0.0442178"/>
+      <joint joint="gust_right_armature" coef="0.022036"/>
+      <joint joint="aileron_right_armature" coef="0.0442178"/>
     </fixed>
-    <fixed name="modal_damper_bending_1_asym" damping="10.6003" springlength="0">
-      <joint joint="susp_y" coef="0.0514015"/>
-      <joint joint="susp_z" coef="2.47882e-12"/>
-      <joint joint="susp_roll" coef="-0.116213"/>
-      <joint joint="susp_pitch" coef="-1.1989e-12"/>
-      <joint joint="susp_yaw" coef="-0.00303596"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-1.63848e-12"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.0861036"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-7.27028e-13"/>
-      <joint joint="fuselage_aft_1_bending" coef="1.41593e-12"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.0845214"/>
-      <joint joint="fuselage_aft_2_bending" coef="5.86196e-13"/>
-      <joint joint="wing_left_1_bending" coef="0.35207"/>
-      <joint joint="wing_left_1_torsion" coef="0.0026567"/>
-      <joint joint="wing_left_2_bending" coef="0.329305"/>
-      <joint joint="wing_left_2_torsion" coef="0.00263845"/>
-      <joint joint="wing_left_3_bending" coef="0.297747"/>
-      <joint joint="wing_left_3_torsion" coef="0.00254759"/>
-      <joint joint="wing_left_4_bending" coef="0.258313"/>
-      <joint joint="wing_left_4_torsion" coef="0.00239026"/>
-      <joint joint="wing_left_5_bending" coef="0.21293"/>
-      <joint joint="wing_left_5_torsion" coef="0.00217294"/>
-      <joint joint="wing_left_6_bending" coef="0.164347"/>
-      <joint joint="wing_left_6_torsion" coef="0.00190241"/>
-      <joint joint="wing_left_7_bending" coef="0.115923"/>
-      <joint joint="wing_left_7_torsion" coef="0.00158562"/>
-      <joint joint="wing_left_8_bending" coef="0.0714032"/>
-      <joint joint="wing_left_8_torsion" coef="0.00122424"/>
-      <joint joint="wing_left_9_bending" coef="0.0346852"/>
-      <joint joint="wing_left_9_torsion" coef="0.000825631"/>
-      <joint joint="wing_left_10_bending" coef="0.00960912"/>
-      <joint joint="wing_left_10_torsion" coef="0.000397086"/>
-      <joint joint="wing_right_1_bending" coef="0.35207"/>
-      <joint joint="wing_right_1_torsion" coef="-0.0026567"/>
-      <joint joint="wing_right_2_bending" coef="0.329305"/>
-      <joint joint="wing_right_2_torsion" coef="-0.00263845"/>
-      <joint joint="wing_right_3_bending" coef="0.297747"/>
-      <joint joint="wing_right_3_torsion" coef="-0.00254759"/>
-      <joint joint="wing_right_4_bending" coef="0.258313"/>
-      <joint joint="wing_right_4_torsion" coef="-0.00239026"/>
-      <joint joint="wing_right_5_bending" coef="0.21293"/>
-      <joint joint="wing_right_5_torsion" coef="-0.00217294"/>
-      <joint joint="wing_right_6_bending" coef="0.164347"/>
-      <joint joint="wing_right_6_torsion" coef="-0.00190241"/>
-      <joint joint="wing_right_7_bending" coef="0.115923"/>
-      <joint joint="wing_right_7_torsion" coef="-0.00158562"/>
-      <joint joint="wing_right_8_bending" coef="0.0714032"/>
-      <joint joint="wing_right_8_torsion" coef="-0.00122424"/>
-      <joint joint="wing_right_9_bending" coef="0.0346852"/>
-      <joint joint="wing_right_9_torsion" coef="-0.000825631"/>
-      <joint joint="wing_right_10_bending" coef="0.00960912"/>
-      <joint joint="wing_right_10_torsion" coef="-0.000397086"/>
-      <joint joint="gust_left_armature" coef="0.00396963"/>
-      <joint joint="aileron_left_armature" coef="0.0288351"/>
-      <joint joint="gust_right_armature" coef="-0.00396963"/>
-      <joint joint="aileron_right_armature" coef="-0.0288351"/>
+    <fixed name="modal_damper_bending_1_asym" damping="9.98533" springlength="0">
+      <joint joint="susp_y" coef="-0.0769779"/>
+      <joint joint="susp_z" coef="8.28048e-12"/>
+      <joint joint="susp_roll" coef="0.12582"/>
+      <joint joint="susp_yaw" coef="0.00309769"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-4.33697e-13"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.149436"/>
+      <joint joint="fuselage_aft_1_bending" coef="1.28994e-12"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.294039"/>
+      <joint joint="fuselage_aft_2_bending" coef="5.32878e-13"/>
+      <joint joint="fuselage_wing_mount_heave" coef="1.41704e-12"/>
+      <joint joint="wing_left_1_bending" coef="-0.31702"/>
+      <joint joint="wing_left_1_torsion" coef="-0.0022256"/>
+      <joint joint="wing_left_2_bending" coef="-0.283545"/>
+      <joint joint="wing_left_2_torsion" coef="-0.00224572"/>
+      <joint joint="wing_left_3_bending" coef="-0.247016"/>
+      <joint joint="wing_left_3_torsion" coef="-0.00220733"/>
+      <joint joint="wing_left_4_bending" coef="-0.20781"/>
+      <joint joint="wing_left_4_torsion" coef="-0.00211231"/>
+      <joint joint="wing_left_5_bending" coef="-0.166978"/>
+      <joint joint="wing_left_5_torsion" coef="-0.00196268"/>
+      <joint joint="wing_left_6_bending" coef="-0.126122"/>
+      <joint joint="wing_left_6_torsion" coef="-0.0017606"/>
+      <joint joint="wing_left_7_bending" coef="-0.0872745"/>
+      <joint joint="wing_left_7_torsion" coef="-0.00150834"/>
+      <joint joint="wing_left_8_bending" coef="-0.0527569"/>
+      <joint joint="wing_left_8_torsion" coef="-0.00119787"/>
+      <joint joint="wing_left_9_bending" coef="-0.0250475"/>
+      <joint joint="wing_left_9_torsion" coef="-0.000831315"/>
+      <joint joint="wing_left_10_bending" coef="-0.00665223"/>
+      <joint joint="wing_left_10_torsion" coef="-0.000411068"/>
+      <joint joint="wing_right_1_bending" coef="-0.31702"/>
+      <joint joint="wing_right_1_torsion" coef="0.0022256"/>
+      <joint joint="wing_right_2_bending" coef="-0.283545"/>
+      <joint joint="wing_right_2_torsion" coef="0.00224572"/>
+      <joint joint="wing_right_3_bending" coef="-0.247016"/>
+      <joint joint="wing_right_3_torsion" coef="0.00220733"/>
+      <joint joint="wing_right_4_bending" coef="-0.20781"/>
+      <joint joint="wing_right_4_torsion" coef="0.00211231"/>
+      <joint joint="wing_right_5_bending" coef="-0.166978"/>
+      <joint joint="wing_right_5_torsion" coef="0.00196268"/>
+      <joint joint="wing_right_6_bending" coef="-0.126122"/>
+      <joint joint="wing_right_6_torsion" coef="0.0017606"/>
+      <joint joint="wing_right_7_bending" coef="-0.0872745"/>
+      <joint joint="wing_right_7_torsion" coef="0.00150834"/>
+      <joint joint="wing_right_8_bending" coef="-0.0527569"/>
+      <joint joint="wing_right_8_torsion" coef="0.00119787"/>
+      <joint joint="wing_right_9_bending" coef="-0.0250475"/>
+      <joint joint="wing_right_9_torsion" coef="0.000831315"/>
+      <joint joint="wing_right_10_bending" coef="-0.00665223"/>
+      <joint joint="wing_right_10_torsion" coef="0.000411068"/>
+      <joint joint="gust_left_armature" coef="-0.0100834"/>
+      <joint joint="aileron_left_armature" coef="-0.0345067"/>
+      <joint joint="gust_right_armature" coef="0.0100834"/>
+      <joint joint="aileron_right_armature" coef="0.0345067"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_sym" damping="11.0128" springlength="0">
-      <joint joint="susp_x" coef="0.000493691"/>
-      <joint joint="susp_y" coef="-6.87199e-13"/>
-      <joint joint="susp_z" coef="0.0367314"/>
-      <joint joint="susp_roll" coef="-1.93196e-12"/>
-      <joint joint="susp_pitch" coef="0.0200968"/>
-      <joint joint="susp_yaw" coef="4.98906e-13"/>
-      <joint joint="fuselage_fwd_1_bending" coef="0.120564"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.0547778"/>
-      <joint joint="fuselage_aft_1_bending" coef="0.149697"/>
-      <joint joint="fuselage_aft_2_bending" coef="0.0648565"/>
-      <joint joint="wing_left_1_bending" coef="0.0219349"/>
-      <joint joint="wing_left_1_torsion" coef="-0.200356"/>
-      <joint joint="wing_left_2_bending" coef="0.0189636"/>
-      <joint joint="wing_left_2_torsion" coef="-0.197397"/>
-      <joint joint="wing_left_3_bending" coef="0.0159084"/>
-      <joint joint="wing_left_3_torsion" coef="-0.188495"/>
-      <joint joint="wing_left_4_bending" coef="0.0128501"/>
-      <joint joint="wing_left_4_torsion" coef="-0.174267"/>
-      <joint joint="wing_left_5_bending" coef="0.00989735"/>
-      <joint joint="wing_left_5_torsion" coef="-0.15547"/>
-      <joint joint="wing_left_6_bending" coef="0.00716819"/>
-      <joint joint="wing_left_6_torsion" coef="-0.132967"/>
-      <joint joint="wing_left_7_bending" coef="0.00477208"/>
-      <joint joint="wing_left_7_torsion" coef="-0.107703"/>
-      <joint joint="wing_left_8_bending" coef="0.00279595"/>
-      <joint joint="wing_left_8_torsion" coef="-0.0807664"/>
-      <joint joint="wing_left_9_bending" coef="0.00130372"/>
-      <joint joint="wing_left_9_torsion" coef="-0.0531562"/>
-      <joint joint="wing_left_10_bending" coef="0.000349353"/>
-      <joint joint="wing_left_10_torsion" coef="-0.0258529"/>
-      <joint joint="wing_right_1_bending" coef="-0.0219349"/>
-      <joint joint="wing_right_1_torsion" coef="-0.200356"/>
-      <joint joint="wing_right_2_bending" coef="-0.0189636"/>
-      <joint joint="wing_right_2_torsion" coef="-0.197397"/>
-      <joint joint="wing_right_3_bending" coef="-0.0159084"/>
-      <joint joint="wing_right_3_torsion" coef="-0.188495"/>
-      <joint joint="wing_right_4_bending" coef="-0.0128501"/>
-      <joint joint="wing_right_4_torsion" coef="-0.174267"/>
-      <joint joint="wing_right_5_bending" coef="-0.00989735"/>
-      <joint joint="wing_right_5_torsion" coef="-0.15547"/>
-      <joint joint="wing_right_6_bending" coef="-0.00716819"/>
-      <joint joint="wing_right_6_torsion" coef="-0.132967"/>
-      <joint joint="wing_right_7_bending" coef="-0.00477208"/>
-      <joint joint="wing_right_7_torsion" coef="-0.107703"/>
-      <joint joint="wing_right_8_bending" coef="-0.00279595"/>
-      <joint joint="wing_right_8_torsion" coef="-0.0807664"/>
-      <joint joint="wing_right_9_bending" coef="-0.00130372"/>
-      <joint joint="wing_right_9_torsion" coef="-0.0531562"/>
-      <joint joint="wing_right_10_bending" coef="-0.000349353"/>
-      <joint joint="wing_right_10_torsion" coef="-0.0258529"/>
-      <joint joint="gust_left_armature" coef="0.0248152"/>
-      <joint joint="aileron_left_armature" coef="-0.0436479"/>
-      <joint joint="gust_right_armature" coef="0.0248152"/>
-      <joint joint="aileron_right_armature" coef="-0.0436479"/>
+    <fixed name="modal_damper_torsion_1_sym" damping="9.7927" springlength="0">
+      <joint joint="susp_x" coef="0.000607736"/>
+      <joint joint="susp_y" coef="1.19891e-12"/>
+      <joint joint="susp_z" coef="0.0407789"/>
+      <joint joint="susp_roll" coef="-3.56812e-13"/>
+      <joint joint="susp_pitch" coef="0.02149"/>
+      <joint joint="fuselage_fwd_1_bending" coef="0.0505087"/>
+      <joint joint="fuselage_fwd_2_bending" coef="0.0227121"/>
+      <joint joint="fuselage_aft_1_bending" coef="0.158299"/>
+      <joint joint="fuselage_aft_2_bending" coef="0.0686002"/>
+      <joint joint="fuselage_wing_mount_heave" coef="0.106079"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="-0.335629"/>
+      <joint joint="wing_left_1_bending" coef="0.0226365"/>
+      <joint joint="wing_left_1_torsion" coef="-0.159423"/>
+      <joint joint="wing_left_2_bending" coef="0.019311"/>
+      <joint joint="wing_left_2_torsion" coef="-0.155067"/>
+      <joint joint="wing_left_3_bending" coef="0.0160166"/>
+      <joint joint="wing_left_3_torsion" coef="-0.147567"/>
+      <joint joint="wing_left_4_bending" coef="0.0128148"/>
+      <joint joint="wing_left_4_torsion" coef="-0.136986"/>
+      <joint joint="wing_left_5_bending" coef="0.00979083"/>
+      <joint joint="wing_left_5_torsion" coef="-0.123464"/>
+      <joint joint="wing_left_6_bending" coef="0.00703898"/>
+      <joint joint="wing_left_6_torsion" coef="-0.107216"/>
+      <joint joint="wing_left_7_bending" coef="0.00464896"/>
+      <joint joint="wing_left_7_torsion" coef="-0.0885457"/>
+      <joint joint="wing_left_8_bending" coef="0.00269488"/>
+      <joint joint="wing_left_8_torsion" coef="-0.0679284"/>
+      <joint joint="wing_left_9_bending" coef="0.00123442"/>
+      <joint joint="wing_left_9_torsion" coef="-0.0458551"/>
+      <joint joint="wing_left_10_bending" coef="0.000317929"/>
+      <joint joint="wing_left_10_torsion" coef="-0.0229097"/>
+      <joint joint="wing_right_1_bending" coef="-0.0226365"/>
+      <joint joint="wing_right_1_torsion" coef="-0.159423"/>
+      <joint joint="wing_right_2_bending" coef="-0.019311"/>
+      <joint joint="wing_right_2_torsion" coef="-0.155067"/>
+      <joint joint="wing_right_3_bending" coef="-0.0160166"/>
+      <joint joint="wing_right_3_torsion" coef="-0.147567"/>
+      <joint joint="wing_right_4_bending" coef="-0.0128148"/>
+      <joint joint="wing_right_4_torsion" coef="-0.136986"/>
+      <joint joint="wing_right_5_bending" coef="-0.00979083"/>
+      <joint joint="wing_right_5_torsion" coef="-0.123464"/>
+      <joint joint="wing_right_6_bending" coef="-0.00703898"/>
+      <joint joint="wing_right_6_torsion" coef="-0.107216"/>
+      <joint joint="wing_right_7_bending" coef="-0.00464896"/>
+      <joint joint="wing_right_7_torsion" coef="-0.0885457"/>
+      <joint joint="wing_right_8_bending" coef="-0.00269488"/>
+      <joint joint="wing_right_8_torsion" coef="-0.0679284"/>
+      <joint joint="wing_right_9_bending" coef="-0.00123442"/>
+      <joint joint="wing_right_9_torsion" coef="-0.0458551"/>
+      <joint joint="wing_right_10_bending" coef="-0.000317929"/>
+      <joint joint="wing_right_10_torsion" coef="-0.0229097"/>
+      <joint joint="gust_left_armature" coef="0.0283132"/>
+      <joint joint="aileron_left_armature" coef="-0.0490934"/>
+      <joint joint="gust_right_armature" coef="0.0283132"/>
+      <joint joint="aileron_right_armature" coef="-0.0490934"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_asym" damping="10.9968" springlength="0">
-      <joint joint="susp_y" coef="0.000512041"/>
-      <joint joint="susp_z" coef="-5.49276e-12"/>
-      <joint joint="susp_roll" coef="0.0480829"/>
-      <joint joint="susp_yaw" coef="-6.45841e-05"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-4.49733e-12"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.00245624"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-2.0418e-12"/>
-      <joint joint="fuselage_aft_1_bending" coef="-4.74181e-12"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.00321925"/>
-      <joint joint="fuselage_aft_2_bending" coef="-2.05821e-12"/>
-      <joint joint="wing_left_1_bending" coef="0.0229103"/>
-      <joint joint="wing_left_1_torsion" coef="-0.201332"/>
-      <joint joint="wing_left_2_bending" coef="0.02032"/>
-      <joint joint="wing_left_2_torsion" coef="-0.198213"/>
-      <joint joint="wing_left_3_bending" coef="0.0174928"/>
-      <joint joint="wing_left_3_torsion" coef="-0.189162"/>
-      <joint joint="wing_left_4_bending" coef="0.0145002"/>
-      <joint joint="wing_left_4_torsion" coef="-0.1748"/>
-      <joint joint="wing_left_5_bending" coef="0.0114581"/>
-      <joint joint="wing_left_5_torsion" coef="-0.155883"/>
-      <joint joint="wing_left_6_bending" coef="0.00850896"/>
-      <joint joint="wing_left_6_torsion" coef="-0.133278"/>
-      <joint joint="wing_left_7_bending" coef="0.00580159"/>
-      <joint joint="wing_left_7_torsion" coef="-0.107928"/>
-      <joint joint="wing_left_8_bending" coef="0.00347472"/>
-      <joint joint="wing_left_8_torsion" coef="-0.0809185"/>
-      <joint joint="wing_left_9_bending" coef="0.00165197"/>
-      <joint joint="wing_left_9_torsion" coef="-0.0532487"/>
-      <joint joint="wing_left_10_bending" coef="0.00045013"/>
-      <joint joint="wing_left_10_torsion" coef="-0.0258961"/>
-      <joint joint="wing_right_1_bending" coef="0.0229103"/>
-      <joint joint="wing_right_1_torsion" coef="0.201332"/>
-      <joint joint="wing_right_2_bending" coef="0.02032"/>
-      <joint joint="wing_right_2_torsion" coef="0.198213"/>
-      <joint joint="wing_right_3_bending" coef="0.0174928"/>
-      <joint joint="wing_right_3_torsion" coef="0.189162"/>
-      <joint joint="wing_right_4_bending" coef="0.0145002"/>
-      <joint joint="wing_right_4_torsion" coef="0.1748"/>
-      <joint joint="wing_right_5_bending" coef="0.0114581"/>
-      <joint joint="wing_right_5_torsion" coef="0.155883"/>
-      <joint joint="wing_right_6_bending" coef="0.00850896"/>
-      <joint joint="wing_right_6_torsion" coef="0.133278"/>
-      <joint joint="wing_right_7_bending" coef="0.00580159"/>
-      <joint joint="wing_right_7_torsion" coef="0.107928"/>
-      <joint joint="wing_right_8_bending" coef="0.00347472"/>
-      <joint joint="wing_right_8_torsion" coef="0.0809185"/>
-      <joint joint="wing_right_9_bending" coef="0.00165197"/>
-      <joint joint="wing_right_9_torsion" coef="0.0532487"/>
-      <joint joint="wing_right_10_bending" coef="0.00045013"/>
-      <joint joint="wing_right_10_torsion" coef="0.0258961"/>
-      <joint joint="gust_left_armature" coef="0.0247534"/>
-      <joint joint="aileron_left_armature" coef="-0.0435286"/>
-      <joint joint="gust_right_armature" coef="-0.0247534"/>
-      <joint joint="aileron_right_armature" coef="0.0435286"/>
+    <fixed name="modal_damper_torsion_1_asym" damping="10.4035" springlength="0">
+      <joint joint="susp_y" coef="0.000689202"/>
+      <joint joint="susp_z" coef="-1.3209e-12"/>
+      <joint joint="susp_roll" coef="0.0398443"/>
+      <joint joint="susp_yaw" coef="-4.96024e-05"/>
+      <joint joint="fuselage_fwd_1_bending" coef="3.66539e-13"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="-0.00425148"/>
+      <joint joint="fuselage_fwd_2_bending" coef="1.63755e-13"/>
+      <joint joint="fuselage_aft_1_bending" coef="9.05768e-13"/>
+      <joint joint="fuselage_aft_1_torsion" coef="-0.0100068"/>
+      <joint joint="fuselage_aft_2_bending" coef="3.9715e-13"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="-2.31161e-12"/>
+      <joint joint="wing_left_1_bending" coef="0.024454"/>
+      <joint joint="wing_left_1_torsion" coef="-0.15391"/>
+      <joint joint="wing_left_2_bending" coef="0.0211809"/>
+      <joint joint="wing_left_2_torsion" coef="-0.152131"/>
+      <joint joint="wing_left_3_bending" coef="0.0178452"/>
+      <joint joint="wing_left_3_torsion" coef="-0.146764"/>
+      <joint joint="wing_left_4_bending" coef="0.0145063"/>
+      <joint joint="wing_left_4_torsion" coef="-0.137835"/>
+      <joint joint="wing_left_5_bending" coef="0.0112602"/>
+      <joint joint="wing_left_5_torsion" coef="-0.125458"/>
+      <joint joint="wing_left_6_bending" coef="0.00822296"/>
+      <joint joint="wing_left_6_torsion" coef="-0.10985"/>
+      <joint joint="wing_left_7_bending" coef="0.0055142"/>
+      <joint joint="wing_left_7_torsion" coef="-0.0913349"/>
+      <joint joint="wing_left_8_bending" coef="0.00324324"/>
+      <joint joint="wing_left_8_torsion" coef="-0.0704444"/>
+      <joint joint="wing_left_9_bending" coef="0.00150588"/>
+      <joint joint="wing_left_9_torsion" coef="-0.0477406"/>
+      <joint joint="wing_left_10_bending" coef="0.000392687"/>
+      <joint joint="wing_left_10_torsion" coef="-0.0239036"/>
+      <joint joint="wing_right_1_bending" coef="0.024454"/>
+      <joint joint="wing_right_1_torsion" coef="0.15391"/>
+      <joint joint="wing_right_2_bending" coef="0.0211809"/>
+      <joint joint="wing_right_2_torsion" coef="0.152131"/>
+      <joint joint="wing_right_3_bending" coef="0.0178452"/>
+      <joint joint="wing_right_3_torsion" coef="0.146764"/>
+      <joint joint="wing_right_4_bending" coef="0.0145063"/>
+      <joint joint="wing_right_4_torsion" coef="0.137835"/>
+      <joint joint="wing_right_5_bending" coef="0.0112602"/>
+      <joint joint="wing_right_5_torsion" coef="0.125458"/>
+      <joint joint="wing_right_6_bending" coef="0.00822296"/>
+      <joint joint="wing_right_6_torsion" coef="0.10985"/>
+      <joint joint="wing_right_7_bending" coef="0.0055142"/>
+      <joint joint="wing_right_7_torsion" coef="0.0913349"/>
+      <joint joint="wing_right_8_bending" coef="0.00324324"/>
+      <joint joint="wing_right_8_torsion" coef="0.0704444"/>
+      <joint joint="wing_right_9_bending" coef="0.00150588"/>
+      <joint joint="wing_right_9_torsion" coef="0.0477406"/>
+      <joint joint="wing_right_10_bending" coef="0.000392687"/>
+      <joint joint="wing_right_10_torsion" coef="0.0239036"/>
+      <joint joint="gust_left_armature" coef="0.0280434"/>
+      <joint joint="aileron_left_armature" coef="-0.0508031"/>
+      <joint joint="gust_right_armature" coef="-0.0280434"/>
+      <joint joint="aileron_right_armature" coef="0.0508031"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_sym" damping="4.82982" springlength="0">
-      <joint joint="susp_x" coef="0.000415824"/>
-      <joint joint="susp_z" coef="-0.039011"/>
-      <joint joint="susp_roll" coef="-4.84577e-12"/>
-      <joint joint="susp_pitch" coef="0.00707555"/>
-      <joint joint="fuselage_fwd_1_bending" coef="1.0216"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.47997"/>
-      <joint joint="fuselage_aft_1_bending" coef="-1.08513"/>
-      <joint joint="fuselage_aft_2_bending" coef="-0.487859"/>
-      <joint joint="wing_left_1_bending" coef="0.0880534"/>
-      <joint joint="wing_left_1_torsion" coef="0.00483084"/>
-      <joint joint="wing_left_2_bending" coef="0.0446899"/>
-      <joint joint="wing_left_2_torsion" coef="0.00419622"/>
-      <joint joint="wing_left_3_bending" coef="0.00555549"/>
-      <joint joint="wing_left_3_torsion" coef="0.00350703"/>
-      <joint joint="wing_left_4_bending" coef="-0.0263346"/>
-      <joint joint="wing_left_4_torsion" coef="0.00284667"/>
-      <joint joint="wing_left_5_bending" coef="-0.0478271"/>
-      <joint joint="wing_left_5_torsion" coef="0.00229162"/>
-      <joint joint="wing_left_6_bending" coef="-0.0569488"/>
-      <joint joint="wing_left_6_torsion" coef="0.00190242"/>
-      <joint joint="wing_left_7_bending" coef="-0.0538141"/>
-      <joint joint="wing_left_7_torsion" coef="0.0017167"/>
-      <joint joint="wing_left_8_bending" coef="-0.0410043"/>
-      <joint joint="wing_left_8_torsion" coef="0.00138292"/>
-      <joint joint="wing_left_9_bending" coef="-0.0233644"/>
-      <joint joint="wing_left_9_torsion" coef="0.000952978"/>
-      <joint joint="wing_left_10_bending" coef="-0.00730231"/>
-      <joint joint="wing_left_10_torsion" coef="0.000489313"/>
-      <joint joint="wing_right_1_bending" coef="-0.0880534"/>
-      <joint joint="wing_right_1_torsion" coef="0.00483084"/>
-      <joint joint="wing_right_2_bending" coef="-0.0446899"/>
-      <joint joint="wing_right_2_torsion" coef="0.00419622"/>
-      <joint joint="wing_right_3_bending" coef="-0.00555549"/>
-      <joint joint="wing_right_3_torsion" coef="0.00350703"/>
-      <joint joint="wing_right_4_bending" coef="0.0263346"/>
-      <joint joint="wing_right_4_torsion" coef="0.00284667"/>
-      <joint joint="wing_right_5_bending" coef="0.0478271"/>
-      <joint joint="wing_right_5_torsion" coef="0.00229162"/>
-      <joint joint="wing_right_6_bending" coef="0.0569488"/>
-      <joint joint="wing_right_6_torsion" coef="0.00190242"/>
-      <joint joint="wing_right_7_bending" coef="0.0538141"/>
-      <joint joint="wing_right_7_torsion" coef="0.0017167"/>
-      <joint joint="wing_right_8_bending" coef="0.0410043"/>
-      <joint joint="wing_right_8_torsion" coef="0.00138292"/>
-      <joint joint="wing_right_9_bending" coef="0.0233644"/>
-      <joint joint="wing_right_9_torsion" coef="0.000952978"/>
-      <joint joint="wing_right_10_bending" coef="0.00730231"/>
-      <joint joint="wing_right_10_torsion" coef="0.000489313"/>
-      <joint joint="gust_left_armature" coef="0.0244002"/>
-      <joint joint="aileron_left_armature" coef="-0.00266709"/>
-      <joint joint="gust_right_armature" coef="0.0244002"/>
-      <joint joint="aileron_right_armature" coef="-0.00266709"/>
+    <fixed name="modal_damper_bending_2_sym" damping="3.16075" springlength="0">
+      <joint joint="susp_x" coef="-0.000153732"/>
+      <joint joint="susp_z" coef="0.0506773"/>
+      <joint joint="susp_pitch" coef="-0.00795671"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.17749"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.0780331"/>
+      <joint joint="fuselage_aft_1_bending" coef="0.370467"/>
+      <joint joint="fuselage_aft_2_bending" coef="0.155587"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-2.05891"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="-0.0118562"/>
+      <joint joint="wing_left_1_bending" coef="-0.0701807"/>
+      <joint joint="wing_left_1_torsion" coef="-0.0052899"/>
+      <joint joint="wing_left_2_bending" coef="-0.0283781"/>
+      <joint joint="wing_left_2_torsion" coef="-0.00502963"/>
+      <joint joint="wing_left_3_bending" coef="0.00610528"/>
+      <joint joint="wing_left_3_torsion" coef="-0.00468882"/>
+      <joint joint="wing_left_4_bending" coef="0.0317407"/>
+      <joint joint="wing_left_4_torsion" coef="-0.00429274"/>
+      <joint joint="wing_left_5_bending" coef="0.0471219"/>
+      <joint joint="wing_left_5_torsion" coef="-0.00387356"/>
+      <joint joint="wing_left_6_bending" coef="0.0517655"/>
+      <joint joint="wing_left_6_torsion" coef="-0.00346838"/>
+      <joint joint="wing_left_7_bending" coef="0.0466357"/>
+      <joint joint="wing_left_7_torsion" coef="-0.0031163"/>
+      <joint joint="wing_left_8_bending" coef="0.0343406"/>
+      <joint joint="wing_left_8_torsion" coef="-0.0025353"/>
+      <joint joint="wing_left_9_bending" coef="0.0189763"/>
+      <joint joint="wing_left_9_torsion" coef="-0.00178093"/>
+      <joint joint="wing_left_10_bending" coef="0.00567315"/>
+      <joint joint="wing_left_10_torsion" coef="-0.000934535"/>
+      <joint joint="wing_right_1_bending" coef="0.0701807"/>
+      <joint joint="wing_right_1_torsion" coef="-0.0052899"/>
+      <joint joint="wing_right_2_bending" coef="0.0283781"/>
+      <joint joint="wing_right_2_torsion" coef="-0.00502963"/>
+      <joint joint="wing_right_3_bending" coef="-0.00610528"/>
+      <joint joint="wing_right_3_torsion" coef="-0.00468882"/>
+      <joint joint="wing_right_4_bending" coef="-0.0317407"/>
+      <joint joint="wing_right_4_torsion" coef="-0.00429274"/>
+      <joint joint="wing_right_5_bending" coef="-0.0471219"/>
+      <joint joint="wing_right_5_torsion" coef="-0.00387356"/>
+      <joint joint="wing_right_6_bending" coef="-0.0517655"/>
+      <joint joint="wing_right_6_torsion" coef="-0.00346838"/>
+      <joint joint="wing_right_7_bending" coef="-0.0466357"/>
+      <joint joint="wing_right_7_torsion" coef="-0.0031163"/>
+      <joint joint="wing_right_8_bending" coef="-0.0343406"/>
+      <joint joint="wing_right_8_torsion" coef="-0.0025353"/>
+      <joint joint="wing_right_9_bending" coef="-0.0189763"/>
+      <joint joint="wing_right_9_torsion" coef="-0.00178093"/>
+      <joint joint="wing_right_10_bending" coef="-0.00567315"/>
+      <joint joint="wing_right_10_torsion" coef="-0.000934535"/>
+      <joint joint="gust_left_armature" coef="-0.0289009"/>
+      <joint joint="aileron_left_armature" coef="0.00519919"/>
+      <joint joint="gust_right_armature" coef="-0.0289009"/>
+      <joint joint="aileron_right_armature" coef="0.00519919"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_asym" damping="5.25377" springlength="0">
-      <joint joint="susp_y" coef="0.00201101"/>
-      <joint joint="susp_z" coef="-1.35332e-11"/>
-      <joint joint="susp_roll" coef="-0.0631555"/>
-      <joint joint="susp_pitch" coef="6.11259e-13"/>
-      <joint joint="susp_yaw" coef="-0.000122535"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-1.01251e-10"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.122718"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-4.86789e-11"/>
-      <joint joint="fuselage_aft_1_bending" coef="1.10193e-10"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.143999"/>
-      <joint joint="fuselage_aft_2_bending" coef="5.10682e-11"/>
-      <joint joint="wing_left_1_bending" coef="0.0955381"/>
-      <joint joint="wing_left_1_torsion" coef="0.000879454"/>
-      <joint joint="wing_left_2_bending" coef="0.0577379"/>
-      <joint joint="wing_left_2_torsion" coef="0.00112516"/>
-      <joint joint="wing_left_3_bending" coef="0.0178426"/>
-      <joint joint="wing_left_3_torsion" coef="0.00172407"/>
-      <joint joint="wing_left_4_bending" coef="-0.0192343"/>
-      <joint joint="wing_left_4_torsion" coef="0.00256337"/>
-      <joint joint="wing_left_5_bending" coef="-0.0476642"/>
-      <joint joint="wing_left_5_torsion" coef="0.00349645"/>
-      <joint joint="wing_left_6_bending" coef="-0.062806"/>
-      <joint joint="wing_left_6_torsion" coef="0.00436743"/>
-      <joint joint="wing_left_7_bending" coef="-0.0628587"/>
-      <joint joint="wing_left_7_torsion" coef="0.00503703"/>
-      <joint joint="wing_left_8_bending" coef="-0.049759"/>
-      <joint joint="wing_left_8_torsion" coef="0.00475527"/>
-      <joint joint="wing_left_9_bending" coef="-0.0291203"/>
-      <joint joint="wing_left_9_torsion" coef="0.00363073"/>
-      <joint joint="wing_left_10_bending" coef="-0.00927513"/>
-      <joint joint="wing_left_10_torsion" coef="0.00191551"/>
-      <joint joint="wing_right_1_bending" coef="0.0955381"/>
-      <joint joint="wing_right_1_torsion" coef="-0.000879454"/>
-      <joint joint="wing_right_2_bending" coef="0.0577379"/>
-      <joint joint="wing_right_2_torsion" coef="-0.00112516"/>
-      <joint joint="wing_right_3_bending" coef="0.0178426"/>
-      <joint joint="wing_right_3_torsion" coef="-0.00172407"/>
-      <joint joint="wing_right_4_bending" coef="-0.0192343"/>
-      <joint joint="wing_right_4_torsion" coef="-0.00256337"/>
-      <joint joint="wing_right_5_bending" coef="-0.0476642"/>
-      <joint joint="wing_right_5_torsion" coef="-0.00349645"/>
-      <joint joint="wing_right_6_bending" coef="-0.062806"/>
-      <joint joint="wing_right_6_torsion" coef="-0.00436743"/>
-      <joint joint="wing_right_7_bending" coef="-0.0628587"/>
-      <joint joint="wing_right_7_torsion" coef="-0.00503703"/>
-      <joint joint="wing_right_8_bending" coef="-0.049759"/>
-      <joint joint="wing_right_8_torsion" coef="-0.00475527"/>
-      <joint joint="wing_right_9_bending" coef="-0.0291203"/>
-      <joint joint="wing_right_9_torsion" coef="-0.00363073"/>
-      <joint joint="wing_right_10_bending" coef="-0.00927513"/>
-      <joint joint="wing_right_10_torsion" coef="-0.00191551"/>
-      <joint joint="gust_left_armature" coef="0.0326575"/>
-      <joint joint="aileron_left_armature" coef="0.00161822"/>
-      <joint joint="gust_right_armature" coef="-0.0326575"/>
-      <joint joint="aileron_right_armature" coef="-0.00161822"/>
+    <fixed name="modal_damper_bending_2_asym" damping="3.01238" springlength="0">
+      <joint joint="susp_y" coef="0.00116447"/>
+      <joint joint="susp_z" coef="3.29284e-13"/>
+      <joint joint="susp_roll" coef="-0.0428937"/>
+      <joint joint="susp_yaw" coef="-6.05486e-05"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="-0.0457033"/>
+      <joint joint="fuselage_aft_1_torsion" coef="-0.251696"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="4.02181e-13"/>
+      <joint joint="wing_left_1_bending" coef="0.0752508"/>
+      <joint joint="wing_left_1_torsion" coef="0.00239092"/>
+      <joint joint="wing_left_2_bending" coef="0.0399808"/>
+      <joint joint="wing_left_2_torsion" coef="0.00255287"/>
+      <joint joint="wing_left_3_bending" coef="0.00600302"/>
+      <joint joint="wing_left_3_torsion" coef="0.00289397"/>
+      <joint joint="wing_left_4_bending" coef="-0.0233615"/>
+      <joint joint="wing_left_4_torsion" coef="0.00338109"/>
+      <joint joint="wing_left_5_bending" coef="-0.0443461"/>
+      <joint joint="wing_left_5_torsion" coef="0.00395839"/>
+      <joint joint="wing_left_6_bending" coef="-0.0541637"/>
+      <joint joint="wing_left_6_torsion" coef="0.00455186"/>
+      <joint joint="wing_left_7_bending" coef="-0.0521107"/>
+      <joint joint="wing_left_7_torsion" coef="0.00507771"/>
+      <joint joint="wing_left_8_bending" coef="-0.0401644"/>
+      <joint joint="wing_left_8_torsion" coef="0.00479263"/>
+      <joint joint="wing_left_9_bending" coef="-0.0229364"/>
+      <joint joint="wing_left_9_torsion" coef="0.00371982"/>
+      <joint joint="wing_left_10_bending" coef="-0.00702194"/>
+      <joint joint="wing_left_10_torsion" coef="0.00202442"/>
+      <joint joint="wing_right_1_bending" coef="0.0752508"/>
+      <joint joint="wing_right_1_torsion" coef="-0.00239092"/>
+      <joint joint="wing_right_2_bending" coef="0.0399808"/>
+      <joint joint="wing_right_2_torsion" coef="-0.00255287"/>
+      <joint joint="wing_right_3_bending" coef="0.00600302"/>
+      <joint joint="wing_right_3_torsion" coef="-0.00289397"/>
+      <joint joint="wing_right_4_bending" coef="-0.0233615"/>
+      <joint joint="wing_right_4_torsion" coef="-0.00338109"/>
+      <joint joint="wing_right_5_bending" coef="-0.0443461"/>
+      <joint joint="wing_right_5_torsion" coef="-0.00395839"/>
+      <joint joint="wing_right_6_bending" coef="-0.0541637"/>
+      <joint joint="wing_right_6_torsion" coef="-0.00455186"/>
+      <joint joint="wing_right_7_bending" coef="-0.0521107"/>
+      <joint joint="wing_right_7_torsion" coef="-0.00507771"/>
+      <joint joint="wing_right_8_bending" coef="-0.0401644"/>
+      <joint joint="wing_right_8_torsion" coef="-0.00479263"/>
+      <joint joint="wing_right_9_bending" coef="-0.0229364"/>
+      <joint joint="wing_right_9_torsion" coef="-0.00371982"/>
+      <joint joint="wing_right_10_bending" coef="-0.00702194"/>
+      <joint joint="wing_right_10_torsion" coef="-0.00202442"/>
+      <joint joint="gust_left_armature" coef="0.0391363"/>
+      <joint joint="aileron_left_armature" coef="-0.000228558"/>
+      <joint joint="gust_right_armature" coef="-0.0391363"/>
+      <joint joint="aileron_right_armature" coef="0.000228558"/>
     </fixed>
   </tendon>
 
@@ -721,6 +725,6 @@
   </sensor>
 
   <keyframe>
-    <key name="equilibrium" qpos="-2.98821e-06 0 1.37989e-11 0 9.22265e-06 0 0.000394939 0 0.00034582 -0.000616948 0 -0.00050944 -0.00414145 -5.00553e-06 -0.00726119 -1.09787e-05 -0.00622361 -1.20668e-05 -0.00517984 -1.32939e-05 -0.00414291 -1.4682e-05 -0.00313017 -1.62576e-05 -0.00218705 -7.1906e-05 -0.00135136 -8.00758e-05 -0.000644757 -8.94504e-05 -0.000184533 -6.86326e-10 0.00414145 -5.00553e-06 0.00726119 -1.09787e-05 0.00622361 -1.20668e-05 0.00517984 -1.32939e-05 0.00414291 -1.4682e-05 0.00313017 -1.62576e-05 0.00218705 -7.1906e-05 0.00135136 -8.00758e-05 0.000644757 -8.94504e-05 0.000184533 -6.86326e-10 -2.61731e-08 -1.62475e-08 -2.61731e-08 -1.62475e-08"/>
+    <key name="equilibrium" qpos="-2.15279e-06 0 8.89445e-12 0 8.25695e-06 0 4.45682e-05 0 3.85882e-05 -0.000183452 0 -0.000151216 -0.000597655 -1.37625e-05 -0.00409913 -8.22027e-06 -0.00713274 -1.77897e-05 -0.00606458 -1.92903e-05 -0.00500352 -2.09643e-05 -0.00396218 -2.28377e-05 -0.00295691 -2.49413e-05 -0.00203664 -9.55927e-05 -0.00123666 -0.000104977 -0.000568805 -0.000115632 -0.000155348 -1.08861e-12 0.00409913 -8.22027e-06 0.00713274 -1.77897e-05 0.00606458 -1.92903e-05 0.00500352 -2.09643e-05 0.00396218 -2.28377e-05 0.00295691 -2.49413e-05 0.00203664 -9.55927e-05 0.00123666 -0.000104977 0.000568805 -0.000115632 0.000155348 -1.08861e-12 -1.87669e-08 -2.40428e-08 -1.87669e-08 -2.40428e-08"/>
   </keyframe>
 </mujoco>
