@@ -56,8 +56,15 @@ class VoiceCoilUnit:
 
 # Assumed datasheet-like values: 1 N/V above a 0.25 V deadzone gives 4.75 N (1.07 lbf) at 5 V;
 # the 3 A clamp caps the force at 6 N (reached near 6.25 V, above the calibrated range).
+# The thesis's "deadzone / stiction near zero drive" was seen on the stand as a voltage threshold:
+# that is the deadzone. The bearing's own friction is bounded by Table A's damping instead: the
+# four armatures ride on the wings, and at the test levels the accelerometers allow Coulomb
+# friction adds to the measured damping of the lightly damped modes (0.15 N per unit, an earlier
+# rig version, doubled the second bending modes' 2 %; 0.01 N still added up to 15 %), damping the
+# thesis measured at 2 % with the actuators attached. An unsealed ball bushing on a vertical axis
+# carries almost no side load (the coil's weight acts along it): 0.005 N is assumed.
 NOMINAL = dict(amplifier_gain_a_per_v=0.5, current_limit_a=3.0, bandwidth_hz=800.0,
-               force_constant_n_per_a=2.0, deadzone_v=0.25, stiction_n=0.15)
+               force_constant_n_per_a=2.0, deadzone_v=0.25, stiction_n=0.005)
 # Unit-to-unit spread (relative standard deviation): a few percent on the electrical constants,
 # more on the deadzone and friction, which depend on assembly.
 SPREAD = dict(amplifier_gain_a_per_v=0.03, current_limit_a=0.03, bandwidth_hz=0.05,
