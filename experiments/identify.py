@@ -8,7 +8,7 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
 
 - one linear chirp per input, one input at a time, through the rig's 500 Hz DAQ loop at the
   default accelerometer noise (the thesis's covariance) and the rig's default hardware (actuator
-  units of hardware seed 0, deadzone and armature stiction included): gust_left, aileron_left,
+  units of hardware seed 0, deadzone and armature friction included): gust_left, aileron_left,
   gust_right, aileron_right (the aileron pair through the runner's open-loop ``control_volts``);
 - the chirp: 1 -> 40 Hz linear sweep over PERIOD_SAMPLES = 4096 samples (8.192 s: the Welch
   segment, 0.122 Hz lines; the end frequency is nudged to 40.016 Hz so that every period holds
@@ -17,12 +17,12 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
 - amplitude (V, peak): gust 1.8 V while the sweep is below 14 Hz, 0.65 V above 20 Hz, aileron
   1.2 V and 0.5 V, with a raised-cosine step down over 14-20 Hz of the sweep (a band free of
   table modes in Table A: first torsion below 13 Hz, second bending above 19 Hz). The low band
-  is driven hard because the armature stiction (0.15 N per unit) and the 0.25 V deadzone weigh
+  is driven hard because the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh
   less the larger the motion; the high band is held down by the accelerometer range: at rest an
   ADXL203 reads +1 g, so +/-1.7 g leaves +0.7 g (270 in/s^2) of dynamic headroom, and the lightly
   damped second torsion modes near 29-32 Hz (not table modes, 0.7 % damping) ring up hardest.
-  At these levels the peak acceleration stays below about 200 in/s^2 (0.52 g) and the armature
-  stroke below 2.5 mm of +/-6.35 mm in every configuration; the interlock never trips;
+  At these levels the peak acceleration stays below about 250 in/s^2 (0.65 g) and the armature
+  stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
 - two step tests for the thesis-style damping check, 0.2 s after the start, 6 s records: 2 V
   on both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
   suspended article onto the stingers' end stops).
@@ -36,7 +36,7 @@ the settling periods); it never reads the model or its survey and starts from no
 hints:
 
 1. FRF: rig.identification.estimate_frf_records on the four chirp records (settling period
-   dropped): means removed, 18-180 rad/s band-pass, Welch (Hann, 4096 samples, 75 % overlap),
+   dropped): means removed, 18-180 rad/s band-pass, Welch (4096 samples, 75 % overlap, no window: the chirp repeats at the segment, FRF_WINDOW),
    H1 (4 outputs x 4 inputs, in/s^2 per V), H2, Hv and coherence per column.
 2. References. By superposition the FRF of driving both gusts (both ailerons) with the same volts
    is H_left + H_right, of driving them in opposition H_left - H_right. On a mirror-symmetric
@@ -100,12 +100,10 @@ the committed regression table of tests/test_identify.py:
 
 Diagnostics (never for the golden table): ``--stiction off`` zeroes the armatures' friction,
 ``--deadzone off`` the drive units' deadzone, ``--amplitude-scale`` scales every test signal.
-The armature stiction is what the identification on the rig as built stumbles over: at levels
-the accelerometers allow, the four armatures' 0.15 N of Coulomb friction on the wings roughly
-doubles the damping of the lightly damped modes and lowers the first bending frequencies by
-3-5 %; with both nonlinearities off (``--stiction off --deadzone off --amplitude-scale 0.4``,
-the thesis's noise kept) the same pipeline finds all 42 values, frequencies within 0.6 %, MAC
->= 0.99, damping within 15 % but for two (first antisymmetric bending, +16 % and +18 %).
+What the rig's nonlinearities cost, measured (configuration 3, full setting): the armatures'
+friction acts on the wings as Coulomb damping, largest where the motion is smallest, i.e. on
+the second bending pair driven at 0.65 V: +19 % on its 2 % damping at 0.01 N per unit, +4 %
+with the friction off; the Hann window had added another 3-8 % there, hence FRF_WINDOW.
 """
 
 from __future__ import annotations
@@ -141,6 +139,9 @@ PERIOD_SAMPLES = 4096
 REPEATS = 8
 QUICK_REPEATS = 4
 SETTLE_PERIODS = 1
+# The chirp repeats at the Welch segment, so the steady state is leakage-free without a window;
+# a Hann window widens the peaks and biased the 2 % modes' damping by +6 to +22 %.
+FRF_WINDOW = "boxcar"
 CHIRP_F0_HZ, CHIRP_F1_HZ = 1.0, 40.0
 TAPER_HZ = (14.0, 20.0)
 AMPLITUDE_V = {"gust": (1.8, 0.65), "aileron": (1.2, 0.5)}  # (below TAPER_HZ[0], above TAPER_HZ[1])
@@ -569,7 +570,7 @@ def identify(records: dict, *, config: int, orders=None, band_hz=FIT_BAND_HZ, re
         n_periods.append((r.drive_v.shape[0] - skip) // int(r.metadata.get("period_samples", PERIOD_SAMPLES)))
     fs = records[INPUTS[0]].fs
     nper = int(records[INPUTS[0]].metadata.get("period_samples", PERIOD_SAMPLES))
-    frf = estimate_frf_records(recs, fs, driven=list(range(len(INPUTS))), nperseg=nper)
+    frf = estimate_frf_records(recs, fs, driven=list(range(len(INPUTS))), nperseg=nper, window=FRF_WINDOW)
     asymmetry = mirror_asymmetry(frf, band_hz)
     if references == "auto":
         references = "halves" if asymmetry <= SYMMETRY_LIMIT else "full"

@@ -52,13 +52,15 @@ def modal_filters(f_hz=F_HZ):
     return out
 
 
-def simulate(u, seed, f_hz=F_HZ):
-    """Outputs (n, 4) V for inputs u (n, 2) V, plus correlated noise of covariance V (V^2)."""
+def simulate(u, seed, f_hz=F_HZ, noise=True):
+    """Outputs (n, 4) V for inputs u (n, 2) V, plus (``noise``) correlated noise of covariance V (V^2)."""
     y = np.zeros((u.shape[0], 4))
     for k, (b, a) in enumerate(modal_filters(f_hz)):
         for j in range(u.shape[1]):
             if np.any(u[:, j]):
                 y += np.outer(lfilter(b, a, u[:, j]), PHI[k] * GAIN[k] * L[k, j])
+    if not noise:
+        return y
     rng = np.random.default_rng(seed)
     return y + rng.multivariate_normal(np.zeros(4), noise_covariance_v2(), size=u.shape[0])
 
@@ -121,6 +123,23 @@ def test_frf_matches_exact_model(frf):
     for Hx in (frf.H2, frf.Hv):  # the SISO-column alternatives agree with H1 where coherent
         assert np.median((np.abs(Hx[band] - He) / np.abs(He))[good]) < 0.04
     assert np.all(frf.multiple_coherence[band] >= 0) and np.median(frf.multiple_coherence[band]) > 0.98
+
+
+def test_no_window_for_a_chirp_repeating_at_the_segment():
+    # The steady state of a chirp that repeats at the Welch segment is leakage-free without a
+    # window; a Hann window smears the 2 %-damped peaks (the rig's identification uses boxcar).
+    c = periodic_chirp()
+    u = np.column_stack([c, np.zeros_like(c)])
+    settled = [(u[NPER:, :1], simulate(u, seed=0, noise=False)[NPER:])]  # first period: settling
+    err = {}
+    for window in ("hann", "boxcar"):
+        frf = estimate_frf_records(settled, FS, window=window)
+        band = (frf.f_hz > 20) & (frf.f_hz < 32)  # the second bending pair
+        He = exact_frf(frf.f_hz[band])[:, :, 0]
+        err[window] = float(np.max(np.abs(frf.H1[band, :, 0] - He)) / np.max(np.abs(He)))
+    assert err["boxcar"] < 1e-3 and err["hann"] > 10 * err["boxcar"], err
+    with pytest.raises(ValueError, match="window 'hamming'"):
+        estimate_frf_records(settled, FS, window="hamming")
 
 
 def test_simultaneous_mimo_h1():

@@ -170,119 +170,12 @@ def test_chirp_design():
 
 
 # ----------------------------------------------------------------------------- the rig campaign
-# The golden run's misses on the rig as built (default noise, the actuators' deadzone and armature
-# stiction). The stiction dominates: at the levels the accelerometers allow (below 0.55 g) the four
-# armatures' 0.15 N of Coulomb friction on the wings adds damping (first bending +38 to +133 %,
-# second bending up to +266 %) and lowers frequencies (by 1-6 %, second bending up to 8 %);
-# the deadzone's harmonics, deterministic under a periodic chirp, add to the second bending
-# pair's error. Where the friction blurs the first torsion pair of a sandbagged configuration the
-# pair's labels swap (MAC near 0) or a member is not found. With both nonlinearities switched off
-# (ironbird identify --config all --stiction off --deadzone off --amplitude-scale 0.4) the same
-# pipeline meets 40 of the 42 values (frequencies within 0.6 %, MAC >= 0.99; damping of the first
-# antisymmetric bending in configurations 3 and 6 +18 % and +16 %).
-KNOWN_MISSES: dict[tuple[int, str, str], str] = {  # (config, name, check) -> the golden run's figure
-    (0, "bending_1_sym", "frequency"): "-5.43 %",
-    (0, "bending_1_sym", "damping"): "+98 %",
-    (0, "bending_1_asym", "frequency"): "-3.60 %",
-    (0, "bending_1_asym", "damping"): "+38 %",
-    (0, "bending_1_asym", "mac"): "MAC 0.886",
-    (0, "torsion_1_sym", "frequency"): "-1.47 %",
-    (0, "torsion_1_sym", "damping"): "+27 %",
-    (0, "torsion_1_asym", "frequency"): "-1.79 %",
-    (0, "torsion_1_asym", "damping"): "+30 %",
-    (0, "bending_2_sym", "frequency"): "-1.93 %",
-    (0, "bending_2_sym", "damping"): "+227 %",
-    (1, "bending_1_sym", "frequency"): "-4.31 %",
-    (1, "bending_1_sym", "damping"): "+105 %",
-    (1, "bending_1_sym", "mac"): "MAC 0.844",
-    (1, "bending_1_asym", "frequency"): "not identified",
-    (1, "bending_1_asym", "damping"): "not identified",
-    (1, "bending_1_asym", "mac"): "not identified",
-    (1, "torsion_1_sym", "frequency"): "not identified",
-    (1, "torsion_1_sym", "damping"): "not identified",
-    (1, "torsion_1_sym", "mac"): "not identified",
-    (1, "torsion_1_asym", "frequency"): "-40.12 %",
-    (1, "torsion_1_asym", "damping"): "+102 %",
-    (1, "bending_2_sym", "frequency"): "-2.83 %",
-    (1, "bending_2_sym", "damping"): "+137 %",
-    (1, "bending_2_asym", "frequency"): "-4.27 %",
-    (1, "bending_2_asym", "damping"): "+149 %",
-    (2, "bending_1_sym", "frequency"): "-4.76 %",
-    (2, "bending_1_sym", "damping"): "+133 %",
-    (2, "bending_1_sym", "mac"): "MAC 0.739",
-    (2, "bending_1_asym", "frequency"): "-3.69 %",
-    (2, "bending_1_asym", "damping"): "+50 %",
-    (2, "bending_1_asym", "mac"): "MAC 0.744",
-    (2, "torsion_1_sym", "damping"): "+24 %",
-    (2, "torsion_1_sym", "mac"): "MAC 0.010",
-    (2, "torsion_1_asym", "frequency"): "-4.14 %",
-    (2, "torsion_1_asym", "damping"): "+26 %",
-    (2, "torsion_1_asym", "mac"): "MAC 0.035",
-    (2, "bending_2_sym", "frequency"): "-8.10 %",
-    (2, "bending_2_sym", "damping"): "+265 %",
-    (2, "bending_2_sym", "mac"): "MAC 0.870",
-    (2, "bending_2_asym", "frequency"): "-6.70 %",
-    (2, "bending_2_asym", "damping"): "+176 %",
-    (2, "bending_2_asym", "mac"): "MAC 0.862",
-    (3, "bending_1_sym", "frequency"): "-3.97 %",
-    (3, "bending_1_sym", "damping"): "+99 %",
-    (3, "bending_1_asym", "damping"): "+57 %",
-    (3, "torsion_1_sym", "frequency"): "not identified",
-    (3, "torsion_1_sym", "damping"): "not identified",
-    (3, "torsion_1_sym", "mac"): "not identified",
-    (3, "torsion_1_asym", "frequency"): "-4.51 %",
-    (3, "torsion_1_asym", "damping"): "+36 %",
-    (3, "torsion_1_asym", "mac"): "MAC 0.149",
-    (3, "bending_2_sym", "frequency"): "-2.66 %",
-    (3, "bending_2_sym", "damping"): "+146 %",
-    (3, "bending_2_asym", "frequency"): "-4.76 %",
-    (3, "bending_2_asym", "damping"): "+122 %",
-    (4, "bending_1_sym", "frequency"): "-3.98 %",
-    (4, "bending_1_sym", "damping"): "+117 %",
-    (4, "bending_1_sym", "mac"): "MAC 0.793",
-    (4, "bending_1_asym", "frequency"): "-2.87 %",
-    (4, "bending_1_asym", "damping"): "+49 %",
-    (4, "bending_1_asym", "mac"): "MAC 0.821",
-    (4, "torsion_1_sym", "frequency"): "-2.00 %",
-    (4, "torsion_1_sym", "damping"): "+28 %",
-    (4, "torsion_1_asym", "frequency"): "-1.28 %",
-    (4, "torsion_1_asym", "damping"): "+21 %",
-    (4, "bending_2_sym", "frequency"): "-7.37 %",
-    (4, "bending_2_sym", "damping"): "+238 %",
-    (4, "bending_2_sym", "mac"): "MAC 0.841",
-    (4, "bending_2_asym", "frequency"): "-3.56 %",
-    (4, "bending_2_asym", "damping"): "+165 %",
-    (4, "bending_2_asym", "mac"): "MAC 0.854",
-    (5, "bending_1_sym", "frequency"): "-5.63 %",
-    (5, "bending_1_sym", "damping"): "+113 %",
-    (5, "bending_1_sym", "mac"): "MAC 0.671",
-    (5, "bending_1_asym", "frequency"): "+63.26 %",
-    (5, "bending_1_asym", "mac"): "MAC 0.597",
-    (5, "torsion_1_sym", "frequency"): "not identified",
-    (5, "torsion_1_sym", "damping"): "not identified",
-    (5, "torsion_1_sym", "mac"): "not identified",
-    (5, "torsion_1_asym", "damping"): "+25 %",
-    (5, "torsion_1_asym", "mac"): "MAC 0.024",
-    (5, "bending_2_sym", "frequency"): "-3.97 %",
-    (5, "bending_2_sym", "damping"): "+169 %",
-    (5, "bending_2_asym", "frequency"): "-3.61 %",
-    (5, "bending_2_asym", "damping"): "+131 %",
-    (6, "bending_1_sym", "frequency"): "-4.73 %",
-    (6, "bending_1_sym", "damping"): "+123 %",
-    (6, "bending_1_asym", "frequency"): "-4.03 %",
-    (6, "bending_1_asym", "damping"): "+65 %",
-    (6, "bending_1_asym", "mac"): "MAC 0.832",
-    (6, "torsion_1_sym", "frequency"): "+9.95 %",
-    (6, "torsion_1_sym", "damping"): "+28 %",
-    (6, "torsion_1_sym", "mac"): "MAC 0.000",
-    (6, "torsion_1_asym", "frequency"): "-11.28 %",
-    (6, "torsion_1_asym", "damping"): "+37 %",
-    (6, "torsion_1_asym", "mac"): "MAC 0.009",
-    (6, "bending_2_sym", "frequency"): "-3.32 %",
-    (6, "bending_2_sym", "damping"): "+137 %",
-    (6, "bending_2_asym", "frequency"): "-3.87 %",
-    (6, "bending_2_asym", "damping"): "+179 %",
-}
+# The golden run's misses on the rig as built (default noise, the actuators' deadzone and their
+# 0.005 N of armature friction): none at present. The friction acts on the wings as Coulomb
+# damping and lifts the identified damping of every mode a little (up to +14 %, the first
+# antisymmetric bending and the second bending pair most). A value the golden run misses goes
+# here with its figure and runs as a strict expected failure.
+KNOWN_MISSES: dict[tuple[int, str, str], str] = {}  # (config, name, check) -> the golden run's figure
 
 
 def _golden():
@@ -350,7 +243,8 @@ def test_tests_stay_inside_the_rig_limits(campaign):
     for c in DEFAULT_CONFIGS:
         for test, md in result["per_config"][c]["tests"].items():
             assert md["status"] == "ok", (c, test, md["status"])
-            assert md["saturated_samples"] == 0 and md["peak_accel_in_s2"] < 0.55 * 386.09, (c, test, md["peak_accel_in_s2"])
+            # at rest the ADXL203 reads +1 g of its +/-1.7 g: 0.7 g of dynamic headroom
+            assert md["saturated_samples"] == 0 and md["peak_accel_in_s2"] < 0.7 * 386.09, (c, test, md["peak_accel_in_s2"])
             assert md["peak_stroke_m"] < 0.6 * 0.0127 / 2, (c, test, md["peak_stroke_m"])
 
 
@@ -361,6 +255,18 @@ def test_identification_from_saved_records_is_the_same(campaign, tmp_path):
         again = {r["name"]: float(r["frequency_hz"] or "nan") for r in csv.DictReader(fh)}
     for r in result["rows"][:6]:
         assert again[r[2]] == pytest.approx(r[3], rel=1e-5, nan_ok=True)
+
+
+def test_calibration_holds_with_the_drive_attached(campaign):
+    # Issue 3: the frequencies a test finds on the whole rig (drive chain, deadzone, friction,
+    # noise) still meet the issue-2 calibration targets against Table A.
+    from rig.reference import measured_frequencies_hz
+
+    rows = _rows(campaign[1])
+    for config in DEFAULT_CONFIGS:
+        f = np.array([rows[(config, name)][3] for name in MODE_NAMES])
+        err = 100 * np.abs(f / measured_frequencies_hz(config) - 1)
+        assert np.all(err <= (2.0 if config == 0 else 8.0)), (config, np.round(err, 2))
 
 
 @pytest.mark.parametrize("config", DEFAULT_CONFIGS)

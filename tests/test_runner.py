@@ -393,17 +393,37 @@ def test_cli_rerun_spawn_streams_to_the_viewer_and_saves(tmp_path, capsys):
         argv = ["--config", "0", "--excitation", "step", "--duration", "0.2", "--seed", "1", "--out", str(tmp_path / "run"),
                 "--rerun", "spawn", "--viewer-port", str(port)] + _timestep_option()
         assert run_cli.main(argv) == 0, capsys.readouterr().err
+        streamed = _wait_streamed(received, "/rig/sensors/accel/1", 100)  # the receiver writes as data arrives
     finally:
-        viewer.send_signal(2)  # Ctrl-C: the receiver closes its file
-        viewer.wait(timeout=30)
+        viewer.send_signal(2)  # Ctrl-C
+        try:
+            viewer.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            viewer.kill()
+            viewer.wait(timeout=10)
     name = "cfg0_step_inboth_none_seed1"
     local = tmp_path / "run" / f"{name}.rrd"
     verify = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(local)], capture_output=True, text=True, timeout=60)
     assert verify.returncode == 0, verify.stdout + verify.stderr
-    for path in (local, received):
-        frames = _frames(RrdReader(path), live.TIMELINE)
-        assert len(frames["/rig/sensors/accel/1"]) == 100 and len(frames["/rig/drive/gust_left"]) == 100, path
-        assert "/rig/bodies/wing_left_1" in frames, path
+    for frames in (_frames(RrdReader(local), live.TIMELINE), streamed):
+        assert len(frames["/rig/sensors/accel/1"]) == 100 and len(frames["/rig/drive/gust_left"]) == 100
+        assert "/rig/bodies/wing_left_1" in frames
+
+
+def _wait_streamed(path: Path, entity: str, n: int, timeout_s: float = 30.0) -> dict[str, list]:
+    """The frames of a recording that another process is still writing, once ``entity`` has ``n``."""
+    import time
+
+    end, frames = time.monotonic() + timeout_s, {}
+    while time.monotonic() < end:
+        try:
+            frames = _frames(RrdReader(path), live.TIMELINE)
+        except (OSError, ValueError, RuntimeError):
+            frames = {}
+        if len(frames.get(entity, [])) >= n:
+            return frames
+        time.sleep(0.2)
+    raise AssertionError(f"{path}: {entity} has {len(frames.get(entity, []))} of {n} samples after {timeout_s} s")
 
 
 def test_cli_refuses_bad_input_before_running(tmp_path, capsys):

@@ -150,8 +150,22 @@ def _validate_record(u, y, fs, nperseg, overlap, k: int | None = None):
     return u, y
 
 
-def cross_spectra(u, y, fs: float, nperseg: int = DEFAULT_NPERSEG, overlap: float = DEFAULT_OVERLAP):
-    """Welch (Hann) one-sided spectral densities of one record, means removed per segment.
+WINDOWS = ("hann", "boxcar")
+
+
+def _check_window(window: str) -> str:
+    if window not in WINDOWS:
+        raise ValueError(f"window {window!r}: expected one of {', '.join(WINDOWS)}")
+    return window
+
+
+def cross_spectra(u, y, fs: float, nperseg: int = DEFAULT_NPERSEG, overlap: float = DEFAULT_OVERLAP, window: str = "hann"):
+    """Welch one-sided spectral densities of one record, means removed per segment.
+
+    ``window``: "hann" (default, any excitation) or "boxcar" for a periodic excitation whose
+    period is ``nperseg`` samples: every segment of the steady state then holds whole periods,
+    the lines carry no leakage, and a window would only widen the resonance peaks (the Hann
+    window's main lobe biases the damping of lightly damped modes upwards).
 
     Returns f_hz (nf,), Guu (nf, ni, ni), Gyu (nf, no, ni), Gyy (nf, no) auto-spectra, and the
     number of segments. Units: input^2/Hz, output*input/Hz, output^2/Hz.
@@ -159,7 +173,7 @@ def cross_spectra(u, y, fs: float, nperseg: int = DEFAULT_NPERSEG, overlap: floa
     fs = _check_fs(fs)
     u, y = _validate_record(u, y, fs, nperseg, overlap)
     noverlap = int(round(overlap * nperseg))
-    win = get_window("hann", nperseg)
+    win = get_window(_check_window(window), nperseg)
     U = _segment_ffts(u, nperseg, noverlap, win)
     Y = _segment_ffts(y, nperseg, noverlap, win)
     scale = 2.0 / (fs * np.sum(win ** 2) * U.shape[0])  # one-sided density, averaged
@@ -216,7 +230,7 @@ def estimate_frf(u, y, fs: float, *, nperseg: int = DEFAULT_NPERSEG, overlap: fl
 
 def estimate_frf_records(records: Sequence[tuple], fs: float, *, driven: Sequence[int] | None = None,
                          nperseg: int = DEFAULT_NPERSEG, overlap: float = DEFAULT_OVERLAP,
-                         band_rad_s=DEFAULT_BAND_RAD_S, _simultaneous: bool = False) -> FRF:
+                         band_rad_s=DEFAULT_BAND_RAD_S, window: str = "hann", _simultaneous: bool = False) -> FRF:
     """One MIMO FRF from several records, each driving one input (the rig's test: a chirp per input).
 
     ``records``: sequence of (u (n_k, ni), y (n_k, no)); every record carries all ni input
@@ -224,9 +238,11 @@ def estimate_frf_records(records: Sequence[tuple], fs: float, *, driven: Sequenc
     gives the input index (0-based) each record excites; by default the input with the largest
     RMS. Spectra are pooled over records, H1 = (sum Gyu)(sum Guu)^-1, which is the column-wise
     SISO H1 when undriven inputs are exactly zero and still removes cross-talk when they are
-    not. Column j's coherence, H2 and Hv come from the records that drove input j.
+    not. Column j's coherence, H2 and Hv come from the records that drove input j. ``window``
+    as in ``cross_spectra``.
     """
     fs = _check_fs(fs)
+    _check_window(window)
     if len(records) == 0:
         raise ValueError("no records given: need at least one (u, y) pair")
     if band_rad_s is not None:
@@ -247,7 +263,7 @@ def estimate_frf_records(records: Sequence[tuple], fs: float, *, driven: Sequenc
     if len(driven) != len(prepared) or any(not 0 <= d < ni for d in driven):
         raise ValueError(f"driven = {driven!r}: need one input index in 0..{ni - 1} per record ({len(prepared)})")
 
-    spec = [cross_spectra(u, y, fs, nperseg, overlap) for u, y in prepared]
+    spec = [cross_spectra(u, y, fs, nperseg, overlap, window) for u, y in prepared]
     f = spec[0][0]
     Guu, Gyu, Gyy = (sum(s[i] for s in spec) for i in (1, 2, 3))
     H1 = _solve_h1(Guu, Gyu)
