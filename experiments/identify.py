@@ -20,7 +20,7 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
   is driven hard because the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh
   less the larger the motion; the high band is held down by the accelerometer range: at rest an
   ADXL203 reads +1 g, so +/-1.7 g leaves +0.7 g (270 in/s^2) of dynamic headroom, and the lightly
-  damped second torsion modes near 29-32 Hz (not table modes, 0.7 % damping) ring up hardest.
+  damped modes above the table band (31-40 Hz, not table modes) ring up hardest.
   At these levels the peak acceleration stays below about 250 in/s^2 (0.65 g) and the armature
   stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
 - two step tests for the thesis-style damping check, 0.2 s after the start, 6 s records: 2 V
@@ -36,8 +36,8 @@ the settling periods); it never reads the model or its survey and starts from no
 hints:
 
 1. FRF: rig.identification.estimate_frf_records on the four chirp records (settling period
-   dropped): means removed, 18-180 rad/s band-pass, Welch (4096 samples, 75 % overlap, no window: the chirp repeats at the segment, FRF_WINDOW),
-   H1 (4 outputs x 4 inputs, in/s^2 per V), H2, Hv and coherence per column.
+   dropped): means removed, 18-180 rad/s band-pass, Welch (4096 samples, 75 % overlap, no
+   window: the chirp repeats at the segment, FRF_WINDOW), H1 (4 outputs x 4 inputs, in/s^2 per V), H2, Hv and coherence per column.
 2. References. By superposition the FRF of driving both gusts (both ailerons) with the same volts
    is H_left + H_right, of driving them in opposition H_left - H_right. On a mirror-symmetric
    article the symmetric "half" (4 outputs x 2 references) holds the symmetric modes only, the

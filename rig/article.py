@@ -103,13 +103,13 @@ def _box(body: mujoco.MjsBody, name: str, half: tuple[float, float, float], pos,
     body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(half), pos=list(pos), mass=mass, rgba=rgba)
 
 
-def _elastic_joints(body: mujoco.MjsBody, name: str, axes: dict[str, tuple[float, float, float]], stiffness: dict[str, float], damping_ratio: float) -> None:
-    # Light structural damping proportional to stiffness (ratio damping_ratio at 30 Hz).
+def _elastic_joints(body: mujoco.MjsBody, name: str, axes: dict[str, tuple[float, float, float]], stiffness: dict[str, float],
+                    damping_ratio: float, jtype=mujoco.mjtJoint.mjJNT_HINGE) -> None:
+    # Structural damping proportional to stiffness (ratio damping_ratio at 30 Hz).
     w_ref = 2 * np.pi * 30.0
     for kind, axis in axes.items():
         k = stiffness[kind]
-        body.add_joint(name=f"{name}_{kind}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(axis),
-                       stiffness=k, damping=2 * damping_ratio * k / w_ref)
+        body.add_joint(name=f"{name}_{kind}", type=jtype, axis=list(axis), stiffness=k, damping=2 * damping_ratio * k / w_ref)
 
 
 def wing_section_stiffness(E_plate: float, E: float, G: float, chord: float, t: float, flange: float) -> tuple[float, float]:
@@ -220,10 +220,9 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
     # pitch stiffness is about 1000x the wings' torsion stiffness, so the torsion pair could
     # not split as measured (Table A: 11.78 / 12.73 Hz).
     carry = centre.add_body(name="wing_carry_through", pos=[0, 0, 0])
-    for name, jtype, axis, k in (("heave", mujoco.mjtJoint.mjJNT_SLIDE, (0, 0, 1), f["wing_mount_heave_stiffness"]),
-                                 ("pitch", mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0), f["wing_mount_pitch_stiffness"])):
-        carry.add_joint(name=f"fuselage_wing_mount_{name}", type=jtype, axis=list(axis), stiffness=k,
-                        damping=2 * w["joint_damping_ratio"] * k / (2 * np.pi * 30.0))
+    mount = {"heave": f["wing_mount_heave_stiffness"], "pitch": f["wing_mount_pitch_stiffness"]}
+    _elastic_joints(carry, "fuselage_wing_mount", {"heave": (0, 0, 1)}, mount, w["joint_damping_ratio"], mujoco.mjtJoint.mjJNT_SLIDE)
+    _elastic_joints(carry, "fuselage_wing_mount", {"pitch": (0, 1, 0)}, mount, w["joint_damping_ratio"])
     _mesh_geom(spec, carry, "wing_carry_through", geometry.plate((w["root_chord"], 2 * layout.wing_root_y, w["root_thickness"]), (0, 0, 0)), assets, rho)
 
     # Wings: chains of tapered sheet segments, joints at each segment's inboard edge on the

@@ -128,17 +128,18 @@ def _residual(fn, size: int):
 
 
 def _structure_bounds() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Lower and upper bounds of STRUCTURE_FREE (log10 of the log-scaled ones) and the log mask."""
+    """Lower and upper bounds of STRUCTURE_FREE in search units (log10 for LOG_SCALED) and the log mask."""
     log = np.array([(s, k) in LOG_SCALED for s, k, _, _ in STRUCTURE_FREE])
-    lo = np.array([b[2] for b in STRUCTURE_FREE], dtype=float)
-    hi = np.array([b[3] for b in STRUCTURE_FREE], dtype=float)
-    return np.where(log, np.log10(np.where(log, lo, 1.0)), lo), np.where(log, np.log10(np.where(log, hi, 1.0)), hi), log
+    lo, hi = (np.array([b[i] for b in STRUCTURE_FREE], dtype=float) for i in (2, 3))
+    lo[log], hi[log] = np.log10(lo[log]), np.log10(hi[log])
+    return lo, hi, log
 
 
 def _structure_unit(x: np.ndarray) -> np.ndarray:
     """Parameter values -> unit variables in [1, 2] (clipped to the bounds)."""
     lo, hi, log = _structure_bounds()
-    x = np.where(log, np.log10(np.where(log, np.maximum(x, 1e-30), 1.0)), x)
+    x = np.array(x, dtype=float)
+    x[log] = np.log10(np.maximum(x[log], 10.0 ** lo[log]))
     return 1.0 + (np.clip(x, lo, hi) - lo) / (hi - lo)
 
 

@@ -145,12 +145,10 @@ def validate(params: Parameters) -> None:
             v = entry.value
             if not math.isfinite(v):
                 raise ParameterError(f"{where}: not finite")
-            if (section, key) in SIGNED_ENTRIES:
-                pass
-            elif (section, key) in MAY_BE_ZERO:
+            if (section, key) in MAY_BE_ZERO:
                 if v < 0:
                     raise ParameterError(f"{where}: must not be negative")
-            elif v <= 0:
+            elif (section, key) not in SIGNED_ENTRIES and v <= 0:
                 raise ParameterError(f"{where}: must be positive")
             if (section, key) in INTEGER_ENTRIES and (v != int(v) or v < 2):
                 raise ParameterError(f"{where}: must be an integer >= 2")
