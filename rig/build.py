@@ -4,6 +4,9 @@ The steps follow the real rig's set-up: hang the article, let it settle under gr
 re-align each stinger so its armature rests mid-stroke under the new attachment point; finally
 give the article its measured modal damping (Callahan 2019, Table A: 0.12, 0.12, 0.08, 0.08,
 0.02, 0.02) with one fixed tendon per table mode.
+
+The integrator is Euler: stiffness explicit (stable while the stiffest mode has w h < 2, checked
+here), joint damping implicit, tendon damping explicit (checked here too).
 """
 
 from __future__ import annotations
@@ -58,39 +61,58 @@ def _set_rest_lengths(spec: mujoco.MjSpec, params: Parameters) -> np.ndarray:
     return cg
 
 
-def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.Modes, targets: np.ndarray) -> np.ndarray:
-    """One fixed tendon per table mode: length = modal coordinate, damping tops up to target.
+class StepStabilityError(ValueError):
+    """The physics step is too long for the model's stiffest mode or its dampers (explicit)."""
 
-    The tendon's joint coefficients are M phi_k, so its length is the modal coordinate
-    eta_k = phi_k^T M q and its damping d_k adds d_k (M phi_k)(M phi_k)^T to the damping
-    matrix. d_k = 2 zeta_k w_k minus what the joints, springs and stingers already give.
-    MuJoCo applies tendon damping inside the implicit velocity update, so it is stable at
-    any step. Returns the damping coefficients d_k.
+
+# A fixed tendon costs MuJoCo time for every joint it touches: the full 54-joint dampers took
+# half of each step. Coefficients under this fraction of a damper's largest are dropped.
+DAMPER_COEF_FLOOR = 0.01
+# Euler applies tendon damping explicitly: stable while h * lambda_max(M^-1 D) < 2.
+STABLE_HD = 0.5
+
+
+def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.Modes, targets: np.ndarray,
+                      timestep: float | None = None) -> np.ndarray:
+    """One fixed tendon per table mode: length ~ modal coordinate, damping tops up to target.
+
+    The tendon's joint coefficients c_k are M phi_k with the entries under DAMPER_COEF_FLOOR
+    of the largest dropped, so its length is (nearly) the modal coordinate eta_k = phi_k^T M q
+    and its damping d_k adds d_k c_k c_k^T to the damping matrix. d_k tops mode k up to
+    2 zeta_k w_k over what the joints, springs and stingers already give, scaled by
+    1 / (phi_k^T c_k)^2 for the dropped entries (the survey's damping moves by under 1e-4).
+    The integrator applies this damping explicitly; ``timestep`` (default the model's) is
+    checked against the bound h sum_k d_k c_k^T M^-1 c_k < STABLE_HD. Returns the d_k.
     """
-    out = []
+    h = model.opt.timestep if timestep is None else timestep
+    dampers = []
     for name, zeta in zip(MODE_NAMES, targets):
         i = modes.table[name]
         phi = modes.shapes[:, i]
         w = 2 * np.pi * modes.frequencies_hz[i]
-        d = 2 * zeta * w - float(phi @ modes.C @ phi)
-        if d <= 0:
+        own = float(phi @ modes.C @ phi)
+        if 2 * zeta * w <= own:
             raise ValueError(f"mode {name}: the article's own damping already exceeds the target {zeta}")
         coef = modes.M @ phi
+        coef[np.abs(coef) < DAMPER_COEF_FLOOR * np.max(np.abs(coef))] = 0.0
+        dampers.append((name, coef, (2 * zeta * w - own) / float(phi @ coef) ** 2))
+    explicit_rate = sum(d * float(c @ np.linalg.solve(modes.M, c)) for _, c, d in dampers)
+    if explicit_rate * h > STABLE_HD:
+        raise StepStabilityError(f"physics step {h:g} s is too long for the modal dampers' explicit damping "
+                                 f"(h lambda = {explicit_rate * h:.2f} > {STABLE_HD})")
+    out = []
+    for name, coef, d in dampers:
         t = spec.add_tendon(name=f"modal_damper_{name}")
         for j in range(model.njnt):
             c = coef[model.jnt_dofadr[j]]
-            if abs(c) > 1e-12 * np.max(np.abs(coef)):
+            if c != 0.0:
                 t.wrap_joint(model.joint(j).name, float(c))
         t.damping = [d, 0, 0]
         out.append(d)
     return np.array(out)
 
 
-class StepStabilityError(ValueError):
-    """The physics step is too long for the model's stiffest mode (explicit stiffness)."""
-
-
-STABLE_WH = 1.8  # implicitfast treats stiffness explicitly: stable while w_max h < 2
+STABLE_WH = 1.8  # Euler treats stiffness explicitly: stable while w_max h < 2
 
 
 def check_step_stability(modes: modal.Modes, timestep: float) -> None:

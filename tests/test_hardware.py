@@ -13,7 +13,7 @@ from rig.actuators import NOMINAL, SPREAD, ActuatorCalibration, DriveChain, appl
 from rig.article import STINGERS
 from rig.daq import SAMPLE_RATE_HZ, DriveLimitError, check_drive, quantize
 from rig.reference import noise_covariance_v2
-from rig.stand import STAND_XML, run_stand
+from rig.stand import STAND_XML, build_stand_spec, run_stand
 
 LSB = 20.0 / 2 ** 16
 
@@ -182,7 +182,11 @@ def test_stand_csv_and_files(stand_out):
     for name in ("actuator_lookup.json", "actuator_calibration.png", "actuator_lookup.png", "actuator_r2.png"):
         assert (out / name).stat().st_size > 0
     assert not list(out.glob("*.partial"))
-    mujoco.MjModel.from_xml_path(str(STAND_XML))  # the exported scene loads in stock MuJoCo
+    committed = mujoco.MjModel.from_xml_path(str(STAND_XML))  # the exported scene loads in stock MuJoCo
+    built = build_stand_spec().compile()  # ... and is the scene the stand runs (write_stand_xml regenerates it)
+    assert (committed.opt.timestep, committed.opt.integrator) == (built.opt.timestep, built.opt.integrator)
+    np.testing.assert_allclose(committed.eq_solref, built.eq_solref)
+    np.testing.assert_allclose(committed.body_mass, built.body_mass)
 
 
 def test_stand_r2_rises_with_amplitude(stand_out):

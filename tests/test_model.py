@@ -55,3 +55,24 @@ def test_too_long_a_step_is_refused_before_simulating(prm, configs):
 
     with pytest.raises(StepStabilityError, match=r"physics step 0.001 s is too long"):
         build_article(prm.replace({("simulation", "timestep"): 0.001}), configs[0])
+
+
+def test_modal_dampers_are_sparse_explicitly_stable_and_on_target(nominal, prm, configs):
+    # The integrator applies the dampers' damping explicitly: their coefficients are thinned for
+    # speed, and a step long enough to make that damping unstable is refused.
+    from rig.build import DAMPER_COEF_FLOOR, StepStabilityError, add_modal_dampers, build_article
+    from rig.reference import damping_ratios
+    from rig.survey import survey
+
+    m = nominal.model
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    dampers = [i for i in range(m.ntendon) if m.tendon(i).name.startswith("modal_damper_")]
+    assert len(dampers) == 6
+    for i in dampers:
+        coef = np.abs(m.wrap_prm[m.tendon_adr[i]:m.tendon_adr[i] + m.tendon_num[i]])
+        assert coef.min() >= DAMPER_COEF_FLOOR * coef.max() and m.tendon_num[i] < m.njnt
+    np.testing.assert_allclose([r.damping_ratio for r in survey(nominal)], damping_ratios(), rtol=2e-3)
+    bare = build_article(prm, configs[0], damping=False)
+    modes = modal.normal_modes(bare.model, bare.qpos_eq)
+    with pytest.raises(StepStabilityError, match="modal dampers' explicit damping"):
+        add_modal_dampers(bare.spec, bare.model, modes, damping_ratios(), timestep=0.05)

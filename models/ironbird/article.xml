@@ -1,7 +1,7 @@
 <mujoco model="ironbird_nominal">
   <compiler angle="radian" meshdir="assets"/>
 
-  <option timestep="0.00025" integrator="implicitfast">
+  <option timestep="0.00025">
     <flag contact="disable"/>
   </option>
 
@@ -358,123 +358,68 @@
       <site site="aileron_right_rod"/>
       <site site="aileron_right_attach"/>
     </spatial>
-    <fixed name="modal_damper_bending_1_sym" damping="6.60108" springlength="0">
-      <joint joint="susp_x" coef="0.000984057"/>
+    <fixed name="modal_damper_bending_1_sym" damping="6.60423" springlength="0">
       <joint joint="susp_z" coef="-0.20615"/>
-      <joint joint="susp_roll" coef="-4.60148e-12"/>
-      <joint joint="susp_pitch" coef="-0.00751897"/>
       <joint joint="fuselage_fwd_1_bending" coef="0.150591"/>
       <joint joint="fuselage_fwd_2_bending" coef="0.0653999"/>
       <joint joint="fuselage_aft_1_bending" coef="-0.345383"/>
       <joint joint="fuselage_aft_2_bending" coef="-0.141886"/>
       <joint joint="fuselage_wing_mount_heave" coef="1.93811"/>
-      <joint joint="fuselage_wing_mount_pitch" coef="0.00342837"/>
       <joint joint="wing_left_1_bending" coef="0.467169"/>
-      <joint joint="wing_left_1_torsion" coef="0.00158357"/>
       <joint joint="wing_left_2_bending" coef="0.40392"/>
-      <joint joint="wing_left_2_torsion" coef="0.00153034"/>
       <joint joint="wing_left_3_bending" coef="0.340393"/>
-      <joint joint="wing_left_3_torsion" coef="0.00145611"/>
       <joint joint="wing_left_4_bending" coef="0.277474"/>
-      <joint joint="wing_left_4_torsion" coef="0.00136053"/>
       <joint joint="wing_left_5_bending" coef="0.216509"/>
-      <joint joint="wing_left_5_torsion" coef="0.00124336"/>
       <joint joint="wing_left_6_bending" coef="0.159207"/>
-      <joint joint="wing_left_6_torsion" coef="0.00110441"/>
       <joint joint="wing_left_7_bending" coef="0.107533"/>
-      <joint joint="wing_left_7_torsion" coef="0.000943553"/>
       <joint joint="wing_left_8_bending" coef="0.0636122"/>
-      <joint joint="wing_left_8_torsion" coef="0.000748684"/>
       <joint joint="wing_left_9_bending" coef="0.029628"/>
-      <joint joint="wing_left_9_torsion" coef="0.000519577"/>
-      <joint joint="wing_left_10_bending" coef="0.00773699"/>
-      <joint joint="wing_left_10_torsion" coef="0.000256201"/>
       <joint joint="wing_right_1_bending" coef="-0.467169"/>
-      <joint joint="wing_right_1_torsion" coef="0.00158357"/>
       <joint joint="wing_right_2_bending" coef="-0.40392"/>
-      <joint joint="wing_right_2_torsion" coef="0.00153034"/>
       <joint joint="wing_right_3_bending" coef="-0.340393"/>
-      <joint joint="wing_right_3_torsion" coef="0.00145611"/>
       <joint joint="wing_right_4_bending" coef="-0.277474"/>
-      <joint joint="wing_right_4_torsion" coef="0.00136053"/>
       <joint joint="wing_right_5_bending" coef="-0.216509"/>
-      <joint joint="wing_right_5_torsion" coef="0.00124336"/>
       <joint joint="wing_right_6_bending" coef="-0.159207"/>
-      <joint joint="wing_right_6_torsion" coef="0.00110441"/>
       <joint joint="wing_right_7_bending" coef="-0.107533"/>
-      <joint joint="wing_right_7_torsion" coef="0.000943553"/>
       <joint joint="wing_right_8_bending" coef="-0.0636122"/>
-      <joint joint="wing_right_8_torsion" coef="0.000748684"/>
       <joint joint="wing_right_9_bending" coef="-0.029628"/>
-      <joint joint="wing_right_9_torsion" coef="0.000519577"/>
-      <joint joint="wing_right_10_bending" coef="-0.00773699"/>
-      <joint joint="wing_right_10_torsion" coef="0.000256201"/>
       <joint joint="gust_left_armature" coef="0.022036"/>
       <joint joint="aileron_left_armature" coef="0.0442178"/>
       <joint joint="gust_right_armature" coef="0.022036"/>
       <joint joint="aileron_right_armature" coef="0.0442178"/>
     </fixed>
-    <fixed name="modal_damper_bending_1_asym" damping="9.98533" springlength="0">
+    <fixed name="modal_damper_bending_1_asym" damping="9.99039" springlength="0">
       <joint joint="susp_y" coef="-0.0769779"/>
-      <joint joint="susp_z" coef="8.28048e-12"/>
       <joint joint="susp_roll" coef="0.12582"/>
-      <joint joint="susp_yaw" coef="0.00309769"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-4.33697e-13"/>
       <joint joint="fuselage_fwd_1_torsion" coef="0.149436"/>
-      <joint joint="fuselage_aft_1_bending" coef="1.28994e-12"/>
       <joint joint="fuselage_aft_1_torsion" coef="0.294039"/>
-      <joint joint="fuselage_aft_2_bending" coef="5.32878e-13"/>
-      <joint joint="fuselage_wing_mount_heave" coef="1.41704e-12"/>
       <joint joint="wing_left_1_bending" coef="-0.31702"/>
-      <joint joint="wing_left_1_torsion" coef="-0.0022256"/>
       <joint joint="wing_left_2_bending" coef="-0.283545"/>
-      <joint joint="wing_left_2_torsion" coef="-0.00224572"/>
       <joint joint="wing_left_3_bending" coef="-0.247016"/>
-      <joint joint="wing_left_3_torsion" coef="-0.00220733"/>
       <joint joint="wing_left_4_bending" coef="-0.20781"/>
-      <joint joint="wing_left_4_torsion" coef="-0.00211231"/>
       <joint joint="wing_left_5_bending" coef="-0.166978"/>
-      <joint joint="wing_left_5_torsion" coef="-0.00196268"/>
       <joint joint="wing_left_6_bending" coef="-0.126122"/>
-      <joint joint="wing_left_6_torsion" coef="-0.0017606"/>
       <joint joint="wing_left_7_bending" coef="-0.0872745"/>
-      <joint joint="wing_left_7_torsion" coef="-0.00150834"/>
       <joint joint="wing_left_8_bending" coef="-0.0527569"/>
-      <joint joint="wing_left_8_torsion" coef="-0.00119787"/>
       <joint joint="wing_left_9_bending" coef="-0.0250475"/>
-      <joint joint="wing_left_9_torsion" coef="-0.000831315"/>
       <joint joint="wing_left_10_bending" coef="-0.00665223"/>
-      <joint joint="wing_left_10_torsion" coef="-0.000411068"/>
       <joint joint="wing_right_1_bending" coef="-0.31702"/>
-      <joint joint="wing_right_1_torsion" coef="0.0022256"/>
       <joint joint="wing_right_2_bending" coef="-0.283545"/>
-      <joint joint="wing_right_2_torsion" coef="0.00224572"/>
       <joint joint="wing_right_3_bending" coef="-0.247016"/>
-      <joint joint="wing_right_3_torsion" coef="0.00220733"/>
       <joint joint="wing_right_4_bending" coef="-0.20781"/>
-      <joint joint="wing_right_4_torsion" coef="0.00211231"/>
       <joint joint="wing_right_5_bending" coef="-0.166978"/>
-      <joint joint="wing_right_5_torsion" coef="0.00196268"/>
       <joint joint="wing_right_6_bending" coef="-0.126122"/>
-      <joint joint="wing_right_6_torsion" coef="0.0017606"/>
       <joint joint="wing_right_7_bending" coef="-0.0872745"/>
-      <joint joint="wing_right_7_torsion" coef="0.00150834"/>
       <joint joint="wing_right_8_bending" coef="-0.0527569"/>
-      <joint joint="wing_right_8_torsion" coef="0.00119787"/>
       <joint joint="wing_right_9_bending" coef="-0.0250475"/>
-      <joint joint="wing_right_9_torsion" coef="0.000831315"/>
       <joint joint="wing_right_10_bending" coef="-0.00665223"/>
-      <joint joint="wing_right_10_torsion" coef="0.000411068"/>
       <joint joint="gust_left_armature" coef="-0.0100834"/>
       <joint joint="aileron_left_armature" coef="-0.0345067"/>
       <joint joint="gust_right_armature" coef="0.0100834"/>
       <joint joint="aileron_right_armature" coef="0.0345067"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_sym" damping="9.7927" springlength="0">
-      <joint joint="susp_x" coef="0.000607736"/>
-      <joint joint="susp_y" coef="1.19891e-12"/>
+    <fixed name="modal_damper_torsion_1_sym" damping="9.79288" springlength="0">
       <joint joint="susp_z" coef="0.0407789"/>
-      <joint joint="susp_roll" coef="-3.56812e-13"/>
       <joint joint="susp_pitch" coef="0.02149"/>
       <joint joint="fuselage_fwd_1_bending" coef="0.0505087"/>
       <joint joint="fuselage_fwd_2_bending" coef="0.0227121"/>
@@ -496,11 +441,8 @@
       <joint joint="wing_left_6_torsion" coef="-0.107216"/>
       <joint joint="wing_left_7_bending" coef="0.00464896"/>
       <joint joint="wing_left_7_torsion" coef="-0.0885457"/>
-      <joint joint="wing_left_8_bending" coef="0.00269488"/>
       <joint joint="wing_left_8_torsion" coef="-0.0679284"/>
-      <joint joint="wing_left_9_bending" coef="0.00123442"/>
       <joint joint="wing_left_9_torsion" coef="-0.0458551"/>
-      <joint joint="wing_left_10_bending" coef="0.000317929"/>
       <joint joint="wing_left_10_torsion" coef="-0.0229097"/>
       <joint joint="wing_right_1_bending" coef="-0.0226365"/>
       <joint joint="wing_right_1_torsion" coef="-0.159423"/>
@@ -516,29 +458,18 @@
       <joint joint="wing_right_6_torsion" coef="-0.107216"/>
       <joint joint="wing_right_7_bending" coef="-0.00464896"/>
       <joint joint="wing_right_7_torsion" coef="-0.0885457"/>
-      <joint joint="wing_right_8_bending" coef="-0.00269488"/>
       <joint joint="wing_right_8_torsion" coef="-0.0679284"/>
-      <joint joint="wing_right_9_bending" coef="-0.00123442"/>
       <joint joint="wing_right_9_torsion" coef="-0.0458551"/>
-      <joint joint="wing_right_10_bending" coef="-0.000317929"/>
       <joint joint="wing_right_10_torsion" coef="-0.0229097"/>
       <joint joint="gust_left_armature" coef="0.0283132"/>
       <joint joint="aileron_left_armature" coef="-0.0490934"/>
       <joint joint="gust_right_armature" coef="0.0283132"/>
       <joint joint="aileron_right_armature" coef="-0.0490934"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_asym" damping="10.4035" springlength="0">
-      <joint joint="susp_y" coef="0.000689202"/>
-      <joint joint="susp_z" coef="-1.3209e-12"/>
+    <fixed name="modal_damper_torsion_1_asym" damping="10.4043" springlength="0">
       <joint joint="susp_roll" coef="0.0398443"/>
-      <joint joint="susp_yaw" coef="-4.96024e-05"/>
-      <joint joint="fuselage_fwd_1_bending" coef="3.66539e-13"/>
       <joint joint="fuselage_fwd_1_torsion" coef="-0.00425148"/>
-      <joint joint="fuselage_fwd_2_bending" coef="1.63755e-13"/>
-      <joint joint="fuselage_aft_1_bending" coef="9.05768e-13"/>
       <joint joint="fuselage_aft_1_torsion" coef="-0.0100068"/>
-      <joint joint="fuselage_aft_2_bending" coef="3.9715e-13"/>
-      <joint joint="fuselage_wing_mount_pitch" coef="-2.31161e-12"/>
       <joint joint="wing_left_1_bending" coef="0.024454"/>
       <joint joint="wing_left_1_torsion" coef="-0.15391"/>
       <joint joint="wing_left_2_bending" coef="0.0211809"/>
@@ -555,9 +486,7 @@
       <joint joint="wing_left_7_torsion" coef="-0.0913349"/>
       <joint joint="wing_left_8_bending" coef="0.00324324"/>
       <joint joint="wing_left_8_torsion" coef="-0.0704444"/>
-      <joint joint="wing_left_9_bending" coef="0.00150588"/>
       <joint joint="wing_left_9_torsion" coef="-0.0477406"/>
-      <joint joint="wing_left_10_bending" coef="0.000392687"/>
       <joint joint="wing_left_10_torsion" coef="-0.0239036"/>
       <joint joint="wing_right_1_bending" coef="0.024454"/>
       <joint joint="wing_right_1_torsion" coef="0.15391"/>
@@ -575,80 +504,42 @@
       <joint joint="wing_right_7_torsion" coef="0.0913349"/>
       <joint joint="wing_right_8_bending" coef="0.00324324"/>
       <joint joint="wing_right_8_torsion" coef="0.0704444"/>
-      <joint joint="wing_right_9_bending" coef="0.00150588"/>
       <joint joint="wing_right_9_torsion" coef="0.0477406"/>
-      <joint joint="wing_right_10_bending" coef="0.000392687"/>
       <joint joint="wing_right_10_torsion" coef="0.0239036"/>
       <joint joint="gust_left_armature" coef="0.0280434"/>
       <joint joint="aileron_left_armature" coef="-0.0508031"/>
       <joint joint="gust_right_armature" coef="-0.0280434"/>
       <joint joint="aileron_right_armature" coef="0.0508031"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_sym" damping="3.16075" springlength="0">
-      <joint joint="susp_x" coef="-0.000153732"/>
+    <fixed name="modal_damper_bending_2_sym" damping="3.31154" springlength="0">
       <joint joint="susp_z" coef="0.0506773"/>
-      <joint joint="susp_pitch" coef="-0.00795671"/>
       <joint joint="fuselage_fwd_1_bending" coef="-0.17749"/>
       <joint joint="fuselage_fwd_2_bending" coef="-0.0780331"/>
       <joint joint="fuselage_aft_1_bending" coef="0.370467"/>
       <joint joint="fuselage_aft_2_bending" coef="0.155587"/>
       <joint joint="fuselage_wing_mount_heave" coef="-2.05891"/>
-      <joint joint="fuselage_wing_mount_pitch" coef="-0.0118562"/>
       <joint joint="wing_left_1_bending" coef="-0.0701807"/>
-      <joint joint="wing_left_1_torsion" coef="-0.0052899"/>
       <joint joint="wing_left_2_bending" coef="-0.0283781"/>
-      <joint joint="wing_left_2_torsion" coef="-0.00502963"/>
-      <joint joint="wing_left_3_bending" coef="0.00610528"/>
-      <joint joint="wing_left_3_torsion" coef="-0.00468882"/>
       <joint joint="wing_left_4_bending" coef="0.0317407"/>
-      <joint joint="wing_left_4_torsion" coef="-0.00429274"/>
       <joint joint="wing_left_5_bending" coef="0.0471219"/>
-      <joint joint="wing_left_5_torsion" coef="-0.00387356"/>
       <joint joint="wing_left_6_bending" coef="0.0517655"/>
-      <joint joint="wing_left_6_torsion" coef="-0.00346838"/>
       <joint joint="wing_left_7_bending" coef="0.0466357"/>
-      <joint joint="wing_left_7_torsion" coef="-0.0031163"/>
       <joint joint="wing_left_8_bending" coef="0.0343406"/>
-      <joint joint="wing_left_8_torsion" coef="-0.0025353"/>
-      <joint joint="wing_left_9_bending" coef="0.0189763"/>
-      <joint joint="wing_left_9_torsion" coef="-0.00178093"/>
-      <joint joint="wing_left_10_bending" coef="0.00567315"/>
-      <joint joint="wing_left_10_torsion" coef="-0.000934535"/>
       <joint joint="wing_right_1_bending" coef="0.0701807"/>
-      <joint joint="wing_right_1_torsion" coef="-0.0052899"/>
       <joint joint="wing_right_2_bending" coef="0.0283781"/>
-      <joint joint="wing_right_2_torsion" coef="-0.00502963"/>
-      <joint joint="wing_right_3_bending" coef="-0.00610528"/>
-      <joint joint="wing_right_3_torsion" coef="-0.00468882"/>
       <joint joint="wing_right_4_bending" coef="-0.0317407"/>
-      <joint joint="wing_right_4_torsion" coef="-0.00429274"/>
       <joint joint="wing_right_5_bending" coef="-0.0471219"/>
-      <joint joint="wing_right_5_torsion" coef="-0.00387356"/>
       <joint joint="wing_right_6_bending" coef="-0.0517655"/>
-      <joint joint="wing_right_6_torsion" coef="-0.00346838"/>
       <joint joint="wing_right_7_bending" coef="-0.0466357"/>
-      <joint joint="wing_right_7_torsion" coef="-0.0031163"/>
       <joint joint="wing_right_8_bending" coef="-0.0343406"/>
-      <joint joint="wing_right_8_torsion" coef="-0.0025353"/>
-      <joint joint="wing_right_9_bending" coef="-0.0189763"/>
-      <joint joint="wing_right_9_torsion" coef="-0.00178093"/>
-      <joint joint="wing_right_10_bending" coef="-0.00567315"/>
-      <joint joint="wing_right_10_torsion" coef="-0.000934535"/>
       <joint joint="gust_left_armature" coef="-0.0289009"/>
-      <joint joint="aileron_left_armature" coef="0.00519919"/>
       <joint joint="gust_right_armature" coef="-0.0289009"/>
-      <joint joint="aileron_right_armature" coef="0.00519919"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_asym" damping="3.01238" springlength="0">
-      <joint joint="susp_y" coef="0.00116447"/>
-      <joint joint="susp_z" coef="3.29284e-13"/>
+    <fixed name="modal_damper_bending_2_asym" damping="3.01363" springlength="0">
       <joint joint="susp_roll" coef="-0.0428937"/>
-      <joint joint="susp_yaw" coef="-6.05486e-05"/>
       <joint joint="fuselage_fwd_1_torsion" coef="-0.0457033"/>
       <joint joint="fuselage_aft_1_torsion" coef="-0.251696"/>
-      <joint joint="fuselage_wing_mount_pitch" coef="4.02181e-13"/>
       <joint joint="wing_left_1_bending" coef="0.0752508"/>
-      <joint joint="wing_left_1_torsion" coef="0.00239092"/>
       <joint joint="wing_left_2_bending" coef="0.0399808"/>
       <joint joint="wing_left_2_torsion" coef="0.00255287"/>
       <joint joint="wing_left_3_bending" coef="0.00600302"/>
@@ -666,9 +557,7 @@
       <joint joint="wing_left_9_bending" coef="-0.0229364"/>
       <joint joint="wing_left_9_torsion" coef="0.00371982"/>
       <joint joint="wing_left_10_bending" coef="-0.00702194"/>
-      <joint joint="wing_left_10_torsion" coef="0.00202442"/>
       <joint joint="wing_right_1_bending" coef="0.0752508"/>
-      <joint joint="wing_right_1_torsion" coef="-0.00239092"/>
       <joint joint="wing_right_2_bending" coef="0.0399808"/>
       <joint joint="wing_right_2_torsion" coef="-0.00255287"/>
       <joint joint="wing_right_3_bending" coef="0.00600302"/>
@@ -686,11 +575,8 @@
       <joint joint="wing_right_9_bending" coef="-0.0229364"/>
       <joint joint="wing_right_9_torsion" coef="-0.00371982"/>
       <joint joint="wing_right_10_bending" coef="-0.00702194"/>
-      <joint joint="wing_right_10_torsion" coef="-0.00202442"/>
       <joint joint="gust_left_armature" coef="0.0391363"/>
-      <joint joint="aileron_left_armature" coef="-0.000228558"/>
       <joint joint="gust_right_armature" coef="-0.0391363"/>
-      <joint joint="aileron_right_armature" coef="0.000228558"/>
     </fixed>
   </tendon>
 
