@@ -10,22 +10,36 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
   default accelerometer noise (the thesis's covariance) and the rig's default hardware (actuator
   units of hardware seed 0, deadzone and armature friction included): gust_left, aileron_left,
   gust_right, aileron_right (the aileron pair through the runner's open-loop ``control_volts``);
-- the chirp: 1 -> 40 Hz linear sweep over PERIOD_SAMPLES = 4096 samples (8.192 s: the Welch
-  segment, 0.122 Hz lines; the end frequency is nudged to 40.016 Hz so that every period holds
-  whole cycles), repeated REPEATS = 8 times (65.5 s; ``--quick``: QUICK_REPEATS = 4, 32.8 s);
-  the first period is discarded as settling, so the FRF sees 7 (3) steady periods;
-- amplitude (V, peak): gust 1.8 V while the sweep is below 14 Hz, 0.65 V above 20 Hz, aileron
-  1.2 V and 0.5 V, with a raised-cosine step down over 14-20 Hz of the sweep (a band free of
-  table modes in Table A: first torsion below 13 Hz, second bending above 19 Hz). The low band
-  is driven hard because the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh
-  less the larger the motion; the high band is held down by the accelerometer range: at rest an
-  ADXL203 reads +1 g, so +/-1.7 g leaves +0.7 g (270 in/s^2) of dynamic headroom, and the lightly
-  damped modes above the table band (31-40 Hz, not table modes) ring up hardest.
-  At these levels the peak acceleration stays below about 250 in/s^2 (0.65 g) and the armature
-  stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
-- two step tests for the thesis-style damping check, 0.2 s after the start, 6 s records: 2 V
+- the chirp: 2 -> 36 Hz linear sweep (the fit band, 2-35 Hz, and a little over) over
+  PERIOD_SAMPLES = 2048 samples (4.096 s: the Welch segment, 0.244 Hz lines, 3 to 5 lines in
+  the half-power band of the lightest-damped table modes; the end frequency is nudged to
+  36.086 Hz so that every period holds whole cycles), repeated REPEATS = 5 times (20.5 s;
+  ``--quick``: QUICK_REPEATS = 3, 12.3 s); the first period is discarded as settling (the
+  slowest-decaying table mode, the second symmetric bending, falls by e^-10 in it), so the FRF sees 4 (2) steady periods;
+- amplitude: a response-limited ("notched") drive profile, as a shaker test would use, with
+  the levels (V, peak) AMPLITUDE_V held between raised-cosine steps over TAPER_HZ (each in a
+  gap between the table-mode families of all seven configurations):
+
+  | sweep band | 3-8 Hz | 10-14 Hz | 20-30 Hz | 31.5-36 Hz |
+  |---|---|---|---|---|
+  | gust (V) | 3.4 | 1.8 | 0.95 | 0.75 |
+  | aileron (V) | 2.3 | 1.2 | 0.8 | 0.45 |
+
+  and a fade-in over 2-3 Hz from the last level (the period's wrap: a jump there rang the
+  article up to 210 in/s^2). Each level is as high as the accelerometer range allows in its
+  band: at rest an ADXL203 reads +1 g, so +/-1.7 g leaves +0.7 g (270 in/s^2) of dynamic
+  headroom; the first bending pair (12 % damping, 4.5-7.2 Hz) is the mode the drive reaches
+  least, the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh less the
+  larger the motion, and the lightly damped modes above the table band (31-40 Hz) ring up
+  hardest. At these levels the peak acceleration stays below about 240 in/s^2 (0.62 g) and the
+  armature stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
+- two step tests for the thesis-style damping check, 0.2 s after the start, 4 s records: 2 V
   on both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
   suspended article onto the stingers' end stops).
+
+Rig time per configuration: 4 x 20.5 s of chirps and 2 x 4 s of steps (each after a 0.5 s
+tare), 92 s. All seven configurations: 107 s of wall time on the 2-core machine with ``--jobs
+2`` (tests 90 s, identification and outputs 15 s), printed at the end of every run.
 
 Every run has its own seed, SeedSequence([seed, config, test index]), so results do not depend
 on how runs are spread over processes (``--jobs``).
@@ -135,18 +149,22 @@ GOLDEN_TABLE = Path(__file__).resolve().parent.parent / "rig" / "data" / "identi
 FS = 500.0
 INPUTS = ("gust_left", "aileron_left", "gust_right", "aileron_right")  # rig.article.STINGERS order
 STEP_TESTS = ("step_sym", "step_anti")
-PERIOD_SAMPLES = 4096
-REPEATS = 8
-QUICK_REPEATS = 4
+PERIOD_SAMPLES = 2048
+REPEATS = 5
+QUICK_REPEATS = 3
 SETTLE_PERIODS = 1
 # The chirp repeats at the Welch segment, so the steady state is leakage-free without a window;
 # a Hann window widens the peaks and biased the 2 % modes' damping by +6 to +22 %.
 FRF_WINDOW = "boxcar"
-CHIRP_F0_HZ, CHIRP_F1_HZ = 1.0, 40.0
-TAPER_HZ = (14.0, 20.0)
-AMPLITUDE_V = {"gust": (1.8, 0.65), "aileron": (1.2, 0.5)}  # (below TAPER_HZ[0], above TAPER_HZ[1])
+CHIRP_F0_HZ, CHIRP_F1_HZ = 2.0, 36.0
+# The drive's envelope (a response-limited, "notched" profile): AMPLITUDE_V[kind][i] between the
+# steps, raised-cosine steps over the sweep bands TAPER_HZ[i] (in the gaps between table-mode
+# families), and a fade-in over START_TAPER_HZ from the last level (the period's wrap).
+START_TAPER_HZ = (2.0, 3.0)
+TAPER_HZ = ((8.0, 10.0), (14.0, 20.0), (30.0, 31.5))
+AMPLITUDE_V = {"gust": (3.4, 1.8, 0.95, 0.75), "aileron": (2.3, 1.2, 0.8, 0.45)}
 STEP_V = {"step_sym": (2.0, 2.0), "step_anti": (0.6, -0.6)}  # (gust_left, gust_right)
-STEP_AT_S, STEP_RECORD_S = 0.2, 6.0
+STEP_AT_S, STEP_RECORD_S = 0.2, 4.0
 
 # ----------------------------------------------------------------------------- the picking
 ZETA_MAX = 0.35
@@ -178,16 +196,24 @@ def chirp_period_end_hz(f0_hz: float = CHIRP_F0_HZ, f1_hz: float = CHIRP_F1_HZ, 
     return 2 * round(tp * (f0_hz + f1_hz) / 2) / tp - f0_hz
 
 
+def chirp_envelope_v(kind: str, f_hz) -> np.ndarray:
+    """The drive's peak amplitude (V) for a gust or an aileron input where the sweep is at ``f_hz`` (Hz)."""
+    levels = AMPLITUDE_V[kind]
+    f = np.asarray(f_hz, dtype=float)
+    envelope = np.full_like(f, levels[-1])
+    for (a, b), lo, hi in zip((START_TAPER_HZ,) + TAPER_HZ, levels[-1:] + levels[:-1], levels):
+        x = np.clip((f - a) / (b - a), 0, 1)
+        envelope += (hi - lo) * (0.5 - 0.5 * np.cos(np.pi * x))
+    return envelope
+
+
 def chirp_volts(kind: str, repeats: int) -> np.ndarray:
-    """The periodic tapered linear chirp (n,) in volts for a gust or an aileron input."""
-    lo, hi = AMPLITUDE_V[kind]
+    """The periodic notched linear chirp (n,) in volts for a gust or an aileron input."""
     tp = PERIOD_SAMPLES / FS
     f1 = chirp_period_end_hz()
     t = (np.arange(PERIOD_SAMPLES * repeats) % PERIOD_SAMPLES) / FS
     f_inst = CHIRP_F0_HZ + (f1 - CHIRP_F0_HZ) * t / tp
-    x = np.clip((f_inst - TAPER_HZ[0]) / (TAPER_HZ[1] - TAPER_HZ[0]), 0, 1)
-    envelope = lo + (hi - lo) * (0.5 - 0.5 * np.cos(np.pi * x))
-    return envelope * np.sin(2 * np.pi * (CHIRP_F0_HZ * t + (f1 - CHIRP_F0_HZ) * t ** 2 / (2 * tp)))
+    return chirp_envelope_v(kind, f_inst) * np.sin(2 * np.pi * (CHIRP_F0_HZ * t + (f1 - CHIRP_F0_HZ) * t ** 2 / (2 * tp)))
 
 
 def plan(repeats: int) -> list[tuple[str, dict]]:
@@ -197,7 +223,7 @@ def plan(repeats: int) -> list[tuple[str, dict]]:
         kind = name.split("_")[0]
         plan.append((name, {"test": name, "kind": "chirp", "driven_input": k, "driven_name": name,
                             "period_samples": PERIOD_SAMPLES, "periods": repeats, "settle_periods": SETTLE_PERIODS,
-                            "f0_hz": CHIRP_F0_HZ, "f1_hz": chirp_period_end_hz(), "taper_hz": list(TAPER_HZ),
+                            "f0_hz": CHIRP_F0_HZ, "f1_hz": chirp_period_end_hz(), "taper_hz": [list(b) for b in TAPER_HZ],
                             "amplitude_v": list(AMPLITUDE_V[kind])}))
     for name in STEP_TESTS:
         plan.append((name, {"test": name, "kind": "step", "step_v": list(STEP_V[name]), "step_at_s": STEP_AT_S,
@@ -1050,7 +1076,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ironbird identify", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", type=config_list, default=[0], help="configuration 0-6, a comma list, or 'all' (default 0)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
-    p.add_argument("--quick", action="store_true", help=f"{QUICK_REPEATS} chirp periods per input instead of {REPEATS}")
+    p.add_argument("--quick", action="store_true", help=f"{QUICK_REPEATS} chirp periods per input instead of {REPEATS} (a smoke test: the damping scatters)")
     p.add_argument("--rerun", choices=("save", "off"), default="off", help="Rerun recording per configuration (default off)")
     p.add_argument("--seed", type=int, default=0, help="base seed; each run's seed is SeedSequence([seed, config, test]) (default 0)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="worker processes (default 2; results do not depend on it)")

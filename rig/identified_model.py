@@ -23,7 +23,7 @@ from rig.article import STINGERS
 from rig.reference import MODE_NAMES
 
 FIT_BAND_HZ = (18 / (2 * np.pi), 180 / (2 * np.pi))  # the thesis's 18-180 rad/s
-CHIRP_AMPLITUDE_V = 0.85  # the identification chirps' mean aileron amplitude (experiments/identify.py)
+CHIRP_AMPLITUDE_V = 1.28  # V: the identification chirps' mean aileron amplitude over FIT_BAND_HZ (experiments/identify.py)
 
 
 def newtons_per_volt(hardware_seed: int = 0, amplitude_v: float = CHIRP_AMPLITUDE_V) -> np.ndarray:

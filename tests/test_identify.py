@@ -4,10 +4,10 @@ Three layers:
 - the algorithm on synthetic records from a known modal model (seconds): symmetric and
   antisymmetric halves resolve a torsion pair 0.2 % apart; an asymmetric article is fitted with
   all four references; bad input is refused with a clear message;
-- the rig campaign on configurations 0 and 4 (the full test setting, about 2 minutes on two
-  cores): outputs, the test levels, the golden table (rig/data/identified_golden.csv, within
-  0.5 %) and the accuracy against the as-stepped survey (1 % / 15 % / MAC 0.9);
-- ``-m slow``: the same on all seven configurations (42 values, about 7 minutes).
+- the rig campaign on all seven configurations (the full test setting, what ``ironbird
+  identify --config all`` runs, about 2 minutes on two cores): outputs, the test levels, the
+  golden table (rig/data/identified_golden.csv, within 0.5 %), the accuracy of the 42 values
+  against the as-stepped survey (1 % / 15 % / MAC 0.9) and the uncertainty coefficients.
 
 Accuracy values that the committed golden run misses are listed in KNOWN_MISSES and run as strict
 expected failures, each with its figure: the check itself is the issue's (1 % in frequency, 15 %
@@ -31,7 +31,7 @@ from rig.identification import mac
 from rig.reference import MODE_NAMES
 
 FS = ident.FS
-DEFAULT_CONFIGS = (0, 4)
+DEFAULT_CONFIGS = tuple(range(7))
 F_TOL, Z_TOL, MAC_MIN, GOLDEN_TOL = 0.01, 0.15, 0.9, 0.005
 
 
@@ -119,8 +119,9 @@ def test_bad_input_is_refused(symmetric_records):
         ident.identify(recs, config=3)
     short = dict(symmetric_records)
     r = short["gust_left"]
-    short["gust_left"] = ident.RigRecord(0, r.test, r.drive_v[:6000], r.accel[:6000], FS, "ok", r.metadata)
-    with pytest.raises(ident.RecordError, match="gust_left: record of 6000 samples .* too short"):
+    n = (ident.SETTLE_PERIODS + 1) * ident.PERIOD_SAMPLES - 1  # one sample short of a steady period
+    short["gust_left"] = ident.RigRecord(0, r.test, r.drive_v[:n], r.accel[:n], FS, "ok", r.metadata)
+    with pytest.raises(ident.RecordError, match=f"gust_left: record of {n} samples .* too short"):
         ident.identify(short, config=0)
     aborted = dict(symmetric_records)
     aborted["gust_right"] = ident.RigRecord(0, "gust_right", r.drive_v, r.accel, FS, "aborted: accelerometer 3 saturated", r.metadata)
@@ -160,20 +161,39 @@ def test_chirp_design():
     assert v.shape == (2 * ident.PERIOD_SAMPLES,)
     np.testing.assert_array_equal(v[:ident.PERIOD_SAMPLES], v[ident.PERIOD_SAMPLES:])  # periodic
     f1 = ident.chirp_period_end_hz()
-    assert abs(f1 - 40.0) < 0.05 and abs((ident.CHIRP_F0_HZ + f1) / 2 * ident.PERIOD_SAMPLES / FS % 1) < 1e-9  # whole cycles
+    assert abs(f1 - ident.CHIRP_F1_HZ) < 0.25 and abs((ident.CHIRP_F0_HZ + f1) / 2 * ident.PERIOD_SAMPLES / FS % 1) < 1e-9  # whole cycles
     t = np.arange(ident.PERIOD_SAMPLES) / FS
     f_inst = ident.CHIRP_F0_HZ + (f1 - ident.CHIRP_F0_HZ) * t / (ident.PERIOD_SAMPLES / FS)
-    for kind, (lo, hi) in ident.AMPLITUDE_V.items():
+    # the sweep covers the fit band; each level holds between its steps, the steps are monotone
+    assert ident.CHIRP_F0_HZ <= ident.FIT_BAND_HZ[0] and f1 >= ident.FIT_BAND_HZ[1]
+    edges = [ident.START_TAPER_HZ[1]] + [x for b in ident.TAPER_HZ for x in b] + [f1]
+    for kind, levels in ident.AMPLITUDE_V.items():
         w = np.abs(ident.chirp_volts(kind, 1))
-        assert lo * 0.99 < w[f_inst < ident.TAPER_HZ[0]].max() <= lo and w[f_inst > ident.TAPER_HZ[1]].max() <= hi
+        assert w.max() <= max(levels)
+        # continuous at the period's wrap: the sweep ends and restarts at the last level
+        np.testing.assert_allclose(ident.chirp_envelope_v(kind, [ident.CHIRP_F0_HZ, f1]), levels[-1])
+        for level, lo, hi in zip(levels, edges[0::2], edges[1::2]):
+            held = (f_inst >= lo) & (f_inst <= hi)
+            assert 0.98 * level < w[held].max() <= level * (1 + 1e-12), (kind, level, lo, hi)
+            np.testing.assert_allclose(ident.chirp_envelope_v(kind, f_inst[held]), level)
     assert [n for n, _ in ident.plan(3)] == list(ident.INPUTS + ident.STEP_TESTS)
+
+
+def test_identified_model_drive_amplitude_follows_the_chirp():
+    # rig.identified_model turns volts into newtons at the chirps' mean aileron amplitude over
+    # its fit band: it must follow the chirp design
+    from rig.identified_model import CHIRP_AMPLITUDE_V, FIT_BAND_HZ
+
+    f = np.linspace(*FIT_BAND_HZ, 2001)
+    assert CHIRP_AMPLITUDE_V == pytest.approx(ident.chirp_envelope_v("aileron", f).mean(), rel=0.03)
 
 
 # ----------------------------------------------------------------------------- the rig campaign
 # The golden run's misses on the rig as built (default noise, the actuators' deadzone and their
 # 0.005 N of armature friction): none at present. The friction acts on the wings as Coulomb
-# damping and lifts the identified damping of every mode a little (up to +14 %, the first
-# antisymmetric bending and the second bending pair most). A value the golden run misses goes
+# damping and lifts the identified damping of most modes a little; the worst value is the
+# first antisymmetric bending's (+9.4 % in configuration 1; +11.9 % with --seed 1), the
+# table mode the drive reaches least. A value the golden run misses goes
 # here with its figure and runs as a strict expected failure.
 KNOWN_MISSES: dict[tuple[int, str, str], str] = {}  # (config, name, check) -> the golden run's figure
 
@@ -235,6 +255,7 @@ def test_outputs_written(campaign):
         for png in (f"frf_cfg{c}.png", *(f"stabilisation_cfg{c}_{h}.png" for h in result["per_config"][c]["fits"])):
             assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
         assert len(list((out / "records").glob(f"cfg{c}_*.h5"))) == 6
+    assert (out / "uncertainty_coefficients.csv").exists() and (out / "frequency_vs_moment.png").exists()
     assert not list(out.glob(".*.partial"))  # atomic writes leave no temporary files
 
 
@@ -285,26 +306,11 @@ def test_accuracy_against_the_survey(campaign, config, name, what):
     _check(_rows(campaign[1]), config, name, what)
 
 
-@pytest.fixture(scope="module")
-def full_campaign(tmp_path_factory):
-    out = tmp_path_factory.mktemp("identify_all")
-    return out, ident.run_campaign(list(range(7)), out, jobs=2, progress=False)
-
-
-@pytest.mark.slow
-def test_all_configurations_match_the_golden_table(full_campaign):
-    golden = _golden()
-    rows = _rows(full_campaign[1])
-    bad = []
-    for (c, name), r in rows.items():
-        g = golden[(c, name)]["frequency_hz"]
-        if np.isfinite(g) != np.isfinite(r[3]) or (np.isfinite(g) and abs(r[3] / g - 1) > GOLDEN_TOL):
-            bad.append((c, name, r[3], g))
-    assert not bad, bad
-    assert (full_campaign[0] / "uncertainty_coefficients.csv").exists() and (full_campaign[0] / "frequency_vs_moment.png").exists()
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("config, name, what", _cases(range(7)))
-def test_all_42_values_against_the_survey(full_campaign, config, name, what):
-    _check(_rows(full_campaign[1]), config, name, what)
+def test_uncertainty_coefficients_follow_the_survey(campaign):
+    # U_k fitted to the identified frequencies against the same fit to the true (survey) ones;
+    # 0.01: a frequency off by 0.5 % in one configuration moves the weakest slope (first
+    # antisymmetric bending, U about -0.05) by about that much
+    co = campaign[1]["coefficients"]
+    assert [c["name"] for c in co] == list(MODE_NAMES)
+    for c in co:
+        assert abs(c["U"] - c["U_true"]) < 0.01, (c["name"], c["U"], c["U_true"])

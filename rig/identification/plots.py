@@ -46,7 +46,12 @@ def frf_figure(f_hz, H, *, model_H=None, coherence=None, units: str = "(in/s^2)/
     onames = list(output_names or (OUTPUT_NAMES if no == 4 else [f"output {o + 1}" for o in range(no)]))
     inames = list(input_names or [f"input {i + 1}" for i in range(ni)])
     rows = 3 if coherence is not None else 2
-    fig = Figure(figsize=(5.5 * ni, 2.6 * rows + 0.6), layout="constrained")
+    width, height = 5.5 * ni, 2.6 * rows + 0.6
+    fig = Figure(figsize=(width, height))
+    # Fixed margins (inches) rather than a layout engine: constrained layout measured every
+    # tick label of the 12 panels and took 2/3 of the figure's time.
+    fig.subplots_adjust(left=0.85 / width, right=1 - 0.15 / width, bottom=0.5 / height, top=1 - 0.35 / height,
+                        wspace=1.0 / 5.5, hspace=0.12)
     ax = np.array(fig.subplots(rows, ni, sharex=True, squeeze=False))
     colours = [f"C{o}" for o in range(no)]
     show = (f > 0) if band_hz is None else (f >= band_hz[0]) & (f <= band_hz[1])
