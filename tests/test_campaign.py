@@ -336,7 +336,7 @@ def test_montecarlo_reports_distributions_and_margins(tmp_path):
 
 @pytest.mark.slow
 def test_full_campaign(tmp_path):
-    """The README's main job in full: 7 configurations x 3 signals x 8 loops (about 8 min on 2 cores).
+    """The README's main job in full: 7 configurations x 3 signals x 8 loops (about 5 min on 2 cores).
     The open loop completes everywhere; every other run is ok or aborted by the interlock."""
     out = tmp_path / "full"
     assert cli.main(["campaign", "--out", str(out)]) == 0
