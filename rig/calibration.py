@@ -100,8 +100,11 @@ def extra_visible_modes(modes: modal.Modes) -> list[tuple[float, float]]:
             if m.frequency_hz not in table and m.frequency_hz < VISIBLE_LIMIT_HZ]
 
 
+N_PENALTIES = 2  # the entries _fit_residual appends to the frequency errors
+
+
 def _fit_residual(params: Parameters, config: Configuration, target: np.ndarray) -> np.ndarray:
-    """Relative frequency errors, plus smooth penalties for other modes that the tip
+    """Relative frequency errors (len(target)), plus N_PENALTIES smooth penalties for other modes that the tip
     accelerometers would see inside the table band (they would crowd the identification) and
     for a hang that loads the springs unevenly (beyond HANG_LIMIT)."""
     modes, hang = _survey_and_hang(params, config)
@@ -117,13 +120,13 @@ class FitResult:
     evaluations: int
 
 
-def _residual(fn, size: int):
-    """Wrap a residual so trial points the model cannot take (unclassifiable, off-wing) score badly."""
+def _residual(fn, target: np.ndarray):
+    """Wrap a _fit_residual so trial points the model cannot take (unclassifiable, off-wing) score badly."""
     def wrapped(x):
         try:
             return fn(x)
         except (modal.ClassificationError, linear.EquilibriumError, ParameterError, ConfigurationError, ValueError):
-            return np.full(size, 1.0)
+            return np.full(len(target) + N_PENALTIES, 1.0)
     return wrapped
 
 
@@ -182,7 +185,7 @@ def calibrate_structure(params: Parameters, max_nfev: int = 200, verbose: int = 
             maxiter=global_iterations, popsize=8, tol=1e-8, polish=False, workers=workers,
             updating="deferred" if workers != 1 else "immediate", disp=bool(verbose))
         u0, nfev = de.x, de.nfev
-    fn = _residual(lambda u: _fit_residual(_structure_params(u, params), nominal, target), len(target) + 2)
+    fn = _residual(lambda u: _fit_residual(_structure_params(u, params), nominal, target), target)
     res = scipy.optimize.least_squares(fn, u0, bounds=(1, 2), diff_step=3e-3,
                                        xtol=1e-12, ftol=1e-12, max_nfev=max_nfev, verbose=verbose)
     fitted = _structure_params(res.x, params)
@@ -227,7 +230,7 @@ def calibrate_configuration(params: Parameters, config: Configuration, max_nfev:
     """
     target = measured_frequencies_hz(config.id)
     wings = tuple(b.wing for b in config.sandbags)
-    fn = _residual(lambda u: _fit_residual(params, replace(config, sandbags=_bags_from(u, params, wings)), target), len(target) + 2)
+    fn = _residual(lambda u: _fit_residual(params, replace(config, sandbags=_bags_from(u, params, wings)), target), target)
     u0 = _unit_from(config.sandbags, params)
     de = scipy.optimize.differential_evolution(lambda u: float(np.sum(fn(u) ** 2)), [(0.0, 1.0)] * len(u0), x0=u0, seed=seed,
                                                maxiter=global_iterations, popsize=10, tol=1e-10, polish=False, disp=bool(verbose))

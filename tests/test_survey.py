@@ -87,3 +87,18 @@ def test_classification_reads_shapes(nominal):
         d = next(m for m in modes.described if m.frequency_hz == modes.frequencies_hz[i])
         assert d.kind == name.split("_")[0]
         assert (d.symmetry > 0) == name.endswith("_sym")
+
+
+def test_calibration_residual_keeps_its_length_on_a_failed_trial(prm, configs):
+    # least squares and differential evolution need one residual length, failed trials included
+    from rig.reference import measured_frequencies_hz
+
+    target = measured_frequencies_hz(0)
+    ok = calibration._residual(lambda u: calibration._fit_residual(prm, configs[0], target), target)(None)
+
+    def unclassifiable(u):
+        raise modal.ClassificationError("trial point")
+
+    bad = calibration._residual(unclassifiable, target)(None)
+    assert ok.shape == bad.shape == (len(target) + calibration.N_PENALTIES,)
+    assert np.all(np.abs(ok[:len(target)]) < 0.02) and np.all(bad == 1.0)
