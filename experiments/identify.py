@@ -50,8 +50,9 @@ the settling periods); it never reads the model or its survey and starts from no
 hints:
 
 1. FRF: rig.identification.estimate_frf_records on the four chirp records (settling period
-   dropped): means removed, 18-180 rad/s band-pass, Welch (4096 samples, 75 % overlap, no
-   window: the chirp repeats at the segment, FRF_WINDOW), H1 (4 outputs x 4 inputs, in/s^2 per V), H2, Hv and coherence per column.
+   dropped): means removed, 18-180 rad/s band-pass, Welch (one chirp period per segment, 75 %
+   overlap, no window: the chirp repeats at the segment, FRF_WINDOW), H1 (4 outputs x 4
+   inputs, in/s^2 per V), H2, Hv and coherence per column.
 2. References. By superposition the FRF of driving both gusts (both ailerons) with the same volts
    is H_left + H_right, of driving them in opposition H_left - H_right. On a mirror-symmetric
    article the symmetric "half" (4 outputs x 2 references) holds the symmetric modes only, the
@@ -114,10 +115,13 @@ the committed regression table of tests/test_identify.py:
 
 Diagnostics (never for the golden table): ``--stiction off`` zeroes the armatures' friction,
 ``--deadzone off`` the drive units' deadzone, ``--amplitude-scale`` scales every test signal.
-What the rig's nonlinearities cost, measured (configuration 3, full setting): the armatures'
-friction acts on the wings as Coulomb damping, largest where the motion is smallest, i.e. on
-the second bending pair driven at 0.65 V: +19 % on its 2 % damping at 0.01 N per unit, +4 %
-with the friction off; the Hann window had added another 3-8 % there, hence FRF_WINDOW.
+What the rig's nonlinearities cost, measured (configuration 3, the earlier 1-40 Hz test with the
+second bending pair driven at 0.65 V): the armatures' friction acts on the wings as Coulomb
+damping, largest where the motion is smallest: +19 % on that pair's 2 % damping at 0.01 N per
+unit, +4 % with the friction off; the Hann window had added another 3-8 % there, hence
+FRF_WINDOW. On the current test the worst damping value is the first antisymmetric bending's
+(+9.4 % at seed 0, +5 to +12 % over seeds 0-3 in configuration 1), and it stays with
+``--stiction off``: scatter of the 12 %-damped mode the drive reaches least, not friction.
 """
 
 from __future__ import annotations

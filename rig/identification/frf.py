@@ -21,7 +21,9 @@ Welch: Hann window, ``DEFAULT_NPERSEG`` = 4096 samples (8.19 s at 500 Hz, 0.122 
 window's cross terms between neighbouring lines unaveraged (segment shifts of half a period
 flip their sign, and an odd segment count leaves one over): 3 % FRF error and 5-10 % damping
 bias on the synthetic test, against 1 % and 1-3 % at 75 %. For random or single-sweep
-excitation 75 % costs only time.
+excitation 75 % costs only time. ``ironbird identify`` sets both for its test: the chirp's
+period (2048 samples) as the segment and no window (``window="boxcar"``: the steady state of a
+chirp repeated at the segment has no leakage to window away).
 """
 
 from __future__ import annotations
