@@ -98,6 +98,9 @@ Outputs (all written atomically):
 - DIR/step_damping.csv: the step-response damping check beside the fitted damping;
 - DIR/test_log.csv: per test run its status, seed, peak acceleration (in/s^2), peak armature
   stroke (mm), saturated samples, and the references chosen with the FRF's mirror asymmetry;
+- DIR/timing.csv: wall seconds of the tests (or of loading ``--from-records``), of the
+  identification (fits and outputs) and of the whole run, with the configurations, chirp
+  periods, jobs and CPU count they ran on (the speed benchmark's figures);
 - DIR/uncertainty_coefficients.csv and DIR/frequency_vs_moment.png (with three or more
   configurations, see ``uncertainty_coefficients``);
 - per configuration DIR/frf_cfg<N>.uff (dataset 58, 16 FRFs), DIR/frf_cfg<N>.mat,
@@ -1033,6 +1036,10 @@ def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: in
     if len(configs) >= 3:
         coefficients = write_uncertainty(out, {c: per_config[c] for c in configs})
     timing["total_s"] = time.perf_counter() - t0
+    # The speed benchmark's figures beside the results they timed (the run's own wall clock).
+    write_csv(out / "timing.csv", ("stage", "wall_s", "configurations", "chirp_periods", "jobs", "cpu_count"),
+              [(stage.removesuffix("_s"), round(v, 2), len(configs), repeats, jobs, os.cpu_count())
+               for stage, v in timing.items()])
     return {"rows": rows, "steps": steps, "coefficients": coefficients, "per_config": per_config, "timing": timing,
             "repeats": repeats}
 

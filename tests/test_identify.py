@@ -256,6 +256,9 @@ def test_outputs_written(campaign):
             assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
         assert len(list((out / "records").glob(f"cfg{c}_*.h5"))) == 6
     assert (out / "uncertainty_coefficients.csv").exists() and (out / "frequency_vs_moment.png").exists()
+    with open(out / "timing.csv", newline="") as fh:
+        timing = {r["stage"]: float(r["wall_s"]) for r in csv.DictReader(fh)}
+    assert set(timing) == {"tests", "identification", "total"} and 0 < timing["tests"] < timing["total"]
     assert not list(out.glob(".*.partial"))  # atomic writes leave no temporary files
 
 
