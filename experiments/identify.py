@@ -123,8 +123,10 @@ second bending pair driven at 0.65 V): the armatures' friction acts on the wings
 damping, largest where the motion is smallest: +19 % on that pair's 2 % damping at 0.01 N per
 unit, +4 % with the friction off; the Hann window had added another 3-8 % there, hence
 FRF_WINDOW. On the current test the worst damping value is the first antisymmetric bending's
-(+9.4 % at seed 0, +5 to +12 % over seeds 0-3 in configuration 1), and it stays with
-``--stiction off``: scatter of the 12 %-damped mode the drive reaches least, not friction.
+(+9.4 % at seed 0, +5 to +12 % over seeds 0-3 in configuration 1); it stays near +9 % with
+``--stiction off`` and with the FRF corrected for the DAQ's delay and the accelerometers'
+filter, a bias on that broad (12 %-damped) mode whose source is not known. Over configurations
+1-3 the mean damping error is +3.2 %, +1.9 % with ``--stiction off``.
 """
 
 from __future__ import annotations
