@@ -7,7 +7,8 @@ Three layers:
 - the rig campaign on all seven configurations (the full test setting, what ``ironbird
   identify --config all`` runs, about 2 minutes on two cores): outputs, the test levels, the
   golden table (rig/data/identified_golden.csv, within 0.5 %), the accuracy of the 42 values
-  against the as-stepped survey (1 % / 15 % / MAC 0.9) and the uncertainty coefficients.
+  against the as-stepped survey (1 % / 15 % / MAC 0.9) and the uncertainty coefficients;
+- ``-m slow``: the same tolerances on three other noise realisations (seeds 1-3, about 6 min).
 
 Accuracy values that the committed golden run misses are listed in KNOWN_MISSES and run as strict
 expected failures, each with its figure: the check itself is the issue's (1 % in frequency, 15 %
@@ -317,3 +318,21 @@ def test_uncertainty_coefficients_follow_the_survey(campaign):
     assert [c["name"] for c in co] == list(MODE_NAMES)
     for c in co:
         assert abs(c["U"] - c["U_true"]) < 0.01, (c["name"], c["U"], c["U_true"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_other_seeds_meet_the_accuracy_targets(tmp_path, seed):
+    # The golden run is one noise realisation: the setting must meet the tolerances on
+    # others too (about 2 minutes per seed on two cores).
+    result = ident.run_campaign(list(range(7)), tmp_path, seed=seed, jobs=2, progress=False)
+    rows = _rows(result)
+    failures = []
+    for c in range(7):
+        for name in MODE_NAMES:
+            for what in ("frequency", "damping", "mac"):
+                try:
+                    _check(rows, c, name, what)
+                except AssertionError as exc:
+                    failures.append(f"cfg{c} {name} {what}: {exc}")
+    assert not failures, failures
