@@ -125,7 +125,8 @@ unit, +4 % with the friction off; the Hann window had added another 3-8 % there,
 FRF_WINDOW. On the current test the worst damping value is the first antisymmetric bending's
 (+9.4 % at seed 0, +5 to +12 % over seeds 0-3 in configuration 1); it stays near +9 % with
 ``--stiction off`` and with the FRF corrected for the DAQ's delay and the accelerometers'
-filter, a bias on that broad (12 %-damped) mode whose source is not known. Over configurations
+filter, and moves with the fit band on the same records (+9.4 % over 2-35 Hz, +6.5 % over
+2-30 Hz, -3.6 % over 4-35 Hz): the fit's uncertainty on a broad, 12 %-damped mode. Over configurations
 1-3 the mean damping error is +3.2 %, +1.9 % with ``--stiction off``.
 """
 
