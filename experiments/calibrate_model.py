@@ -33,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--stage", choices=("structure", "configs", "all", "none"), default="all",
                    help="what to fit ('none' only regenerates the survey table and the MJCF)")
     p.add_argument("--configs", type=config_list, default=list(range(1, 7)), help="sandbag configurations to fit (default 1-6)")
-    p.add_argument("--max-evals", type=int, default=300, help="model evaluations per least-squares run")
+    p.add_argument("--max-evals", type=int, default=300, help="model evaluations of the structure's least-squares run (default 300); each configuration's polish after its evolution takes at most 60")
     p.add_argument("--generations", type=int, default=25, help="differential-evolution generations per configuration (seeded by its id)")
     p.add_argument("--jobs", type=positive_int, default=2, help="configurations fitted at once, one process each (default 2)")
     p.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS)

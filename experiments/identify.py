@@ -31,7 +31,7 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
   headroom; the first bending pair (12 % damping, 4.5-7.2 Hz) is the mode the drive reaches
   least, the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh less the
   larger the motion, and the lightly damped modes above the table band (31-40 Hz) ring up
-  hardest. At these levels the peak acceleration stays below about 240 in/s^2 (0.62 g) and the
+  hardest. At these levels the peak acceleration stays below about 255 in/s^2 (0.66 g, seeds 0-3) and the
   armature stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
 - two step tests for the thesis-style damping check, 0.2 s after the start, 4 s records: 2 V
   on both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
@@ -233,7 +233,8 @@ def plan(repeats: int) -> list[tuple[str, dict]]:
         kind = name.split("_")[0]
         plan.append((name, {"test": name, "kind": "chirp", "driven_input": k, "driven_name": name,
                             "period_samples": PERIOD_SAMPLES, "periods": repeats, "settle_periods": SETTLE_PERIODS,
-                            "f0_hz": CHIRP_F0_HZ, "f1_hz": chirp_period_end_hz(), "taper_hz": [list(b) for b in TAPER_HZ],
+                            "f0_hz": CHIRP_F0_HZ, "f1_hz": chirp_period_end_hz(), "start_taper_hz": list(START_TAPER_HZ),
+                            "taper_hz": [list(b) for b in TAPER_HZ],
                             "amplitude_v": list(AMPLITUDE_V[kind])}))
     for name in STEP_TESTS:
         plan.append((name, {"test": name, "kind": "step", "step_v": list(STEP_V[name]), "step_at_s": STEP_AT_S,

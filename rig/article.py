@@ -146,7 +146,7 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
     # Euler: stiffness explicit like implicitfast (no numerical damping of the modes), joint
     # damping implicit, and no dense M - h D to factor each step: the modal dampers are
     # rank-one tendons that implicitfast would fold into that matrix (1.8x the cost per step).
-    # Their explicit damping is stable by a wide margin (rig.build.check_step_stability).
+    # Their explicit damping is stable by a wide margin (checked in rig.build.add_modal_dampers).
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     spec.option.gravity = [0, 0, -9.81]
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT

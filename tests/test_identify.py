@@ -177,6 +177,9 @@ def test_chirp_design():
             held = (f_inst >= lo) & (f_inst <= hi)
             assert 0.98 * level < w[held].max() <= level * (1 + 1e-12), (kind, level, lo, hi)
             np.testing.assert_allclose(ident.chirp_envelope_v(kind, f_inst[held]), level)
+        for (a, b), lo, hi in zip((ident.START_TAPER_HZ,) + ident.TAPER_HZ, levels[-1:] + levels[:-1], levels):
+            step = ident.chirp_envelope_v(kind, np.linspace(a, b, 101))
+            assert np.all(np.diff(step) * np.sign(hi - lo) >= -1e-12), (kind, a, b)  # monotone from lo to hi
     assert [n for n, _ in ident.plan(3)] == list(ident.INPUTS + ident.STEP_TESTS)
 
 
