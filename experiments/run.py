@@ -3,7 +3,7 @@
     ironbird run --config N --excitation {chirp,sym-sine-burst,asym-sine-burst,white-noise,step,sine-dwell}
                  [--input 1|2|both] [--controller NAME_OR_FILE] --duration S --seed K --out DIR
                  [--rerun save|spawn|off] [--amplitude V] [--f0 HZ] [--f1 HZ] [--frequency HZ]
-                 [--step-time S] [--delay SAMPLES] [--actuator-calibration JSON] [--hardware-seed K]
+                 [--step-time S] [--delay-ms MS] [--actuator-calibration JSON] [--hardware-seed K]
                  [--name NAME] [--timestep S]
 
 Writes DIR/<run>.h5 (every channel with unit and sample rate, metadata, status; see rig/h5.py)
@@ -46,7 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--f1", type=float, default=40.0, help="chirp end frequency (Hz, default 40)")
     p.add_argument("--frequency", type=float, default=5.3, help="sine-dwell frequency (Hz, default 5.3, 1st bending)")
     p.add_argument("--step-time", type=float, default=0.1, help="step instant (s, default 0.1)")
-    p.add_argument("--delay", type=int, default=1, help="computational delay (samples, default 1)")
+    p.add_argument("--delay-ms", type=float, default=daq.COMPUTE_DELAY_S * 1e3,
+                   help=f"computational delay from input sampling to output update (ms, a multiple of the physics step; "
+                        f"default {daq.COMPUTE_DELAY_S * 1e3:g}, the real-time target's execution time, see rig.daq)")
     p.add_argument("--actuator-calibration", type=Path, default=None,
                    help="actuator_lookup.json from ironbird calibrate-actuators (default: the units' nominal curves)")
     p.add_argument("--hardware-seed", type=int, default=0, help="which actuator units the rig has (default 0)")
@@ -97,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
 
     article = build_article(prm, config, source=str(args.configurations))
     try:
-        rig = runner.Rig(article, hardware_seed=args.hardware_seed, delay_samples=args.delay, actuator_calibration=calibration)
+        rig = runner.Rig(article, hardware_seed=args.hardware_seed, delay_s=args.delay_ms * 1e-3, actuator_calibration=calibration)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

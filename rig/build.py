@@ -112,6 +112,35 @@ def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.M
     return np.array(out)
 
 
+def add_foot_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, qpos: np.ndarray, params: Parameters) -> None:
+    """A fixed tendon per foot and horizontal direction, damping the foot's velocity there.
+
+    The coil springs are spatial tendons, which damp only along their own axis; a foot swinging
+    sideways (the yaw and sway pendulums) would see no damping at all. Each tendon's joint
+    coefficients are the foot site's translational Jacobian row at ``qpos`` (the static
+    equilibrium), so its length rate is the foot's horizontal velocity, and its damping is
+    ``[suspension] foot_lateral_damping`` (N s/m).
+    """
+    c = params["suspension"]["foot_lateral_damping"]
+    if c == 0:
+        return
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    jacp = np.zeros((3, model.nv))
+    for site in [model.site(i).name for i in range(model.nsite)]:
+        if not (site.startswith("leg_") and site.endswith("_foot")):
+            continue
+        mujoco.mj_jacSite(model, data, jacp, None, model.site(site).id)
+        for axis, row in zip("xy", jacp[:2]):
+            t = spec.add_tendon(name=f"{site}_damper_{axis}")
+            for j in range(model.njnt):
+                coef = float(row[model.jnt_dofadr[j]])
+                if abs(coef) > 1e-12:
+                    t.wrap_joint(model.joint(j).name, coef)
+            t.damping = [c, 0, 0]
+
+
 STABLE_WH = 1.8  # Euler treats stiffness explicitly: stable while w_max h < 2
 
 
@@ -146,6 +175,8 @@ def build_article(params: Parameters, config: Configuration, wing_segments: int 
         if np.max(np.abs(q[arm])) < 1e-7:
             break
 
+    add_foot_dampers(spec, model, q, params)
+    model = spec.compile()
     modes = modal.normal_modes(model, q)
     check_step_stability(modes, model.opt.timestep)
     if damping:

@@ -12,6 +12,19 @@ import numpy as np
 SAMPLE_RATE_HZ = 500.0
 RANGE_V = 10.0
 BITS = 16
+# Computational delay of the real-time loop: from the analog inputs' sampling to the analog
+# outputs' update. Simulink Real-Time runs a single-rate model as one task per timer tick that
+# reads the input blocks, computes the outputs (the discrete controller's D y[k] included) and
+# writes the output blocks in the same tick, before it updates the states; the output therefore
+# lags its inputs by the task's execution time, not by a sample. For this loop that time is of
+# order 0.1 ms: the PCI-6229 multiplexes its inputs through one converter at 250 kS/s (4 us a
+# channel, 8 analog channels with the force gauges: 32 us), a 40-state controller is a few
+# microseconds, and the four outputs' update and settling are microseconds more. The rig models
+# it as one physics step (0.25 ms with the parameter file's step), the finest delay its loop can
+# represent, which bounds that estimate from above. Status: derived from how the target
+# executes (Callahan 2019: Simulink Real-Time, PCI-6229, 500 Hz); the thesis does not publish a
+# measured task execution time. Earlier versions wrote the output one full sample late.
+COMPUTE_DELAY_S = 0.25e-3
 
 
 class DriveLimitError(ValueError):

@@ -39,7 +39,7 @@ SCHEMA: dict[str, dict[str, str]] = {
     },
     "suspension": {
         "leg_length": "m", "leg_diameter": "m", "leg_wall": "m", "leg_x": "m", "leg_y": "m",
-        "spring_stiffness": "N/m", "spring_damping": "N s/m", "spring_length": "m",
+        "spring_stiffness": "N/m", "spring_damping": "N s/m", "foot_lateral_damping": "N s/m", "spring_length": "m",
         "article_height": "m",
     },
     "stinger": {
@@ -60,7 +60,7 @@ SIGNED_ENTRIES = {("fuselage", "centre_ballast_x")}
 # Entries that may be zero (a ballast left off, a damping switched off).
 MAY_BE_ZERO = {
     ("wing", "joint_damping_ratio"), ("wing", "tip_pod_mass"), ("wing", "edge_flange"), ("fuselage", "nose_ballast"),
-    ("fuselage", "centre_ballast"), ("tail", "ballast"), ("suspension", "spring_damping"),
+    ("fuselage", "centre_ballast"), ("tail", "ballast"), ("suspension", "spring_damping"), ("suspension", "foot_lateral_damping"),
     ("stinger", "axial_damping"), ("stinger", "armature_damping"),
 }
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from rig.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
 from rig import lft
+from rig.daq import COMPUTE_DELAY_S
 from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
 
 MULTIPLICATIVE_LEVEL = 0.2
@@ -180,55 +181,80 @@ def disk_margins(P: control.StateSpace, K: control.StateSpace, omega=OMEGA) -> d
     return out
 
 
-def rig_loop_A(plant: ModalModel, controller, delay_samples: int = 1, sensor_bandwidth_hz: float | None = None) -> np.ndarray:
-    """State matrix of the rig's sampled loop: ZOH plant at the controller's rate, the ADXL203
-    output filter, the discrete controller and ``delay_samples`` of computational delay.
+def held_input_split(sys, dt: float, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Phi, Gamma_old, Gamma_new) of a plant whose held input changes ``tau`` s into each sample.
+
+    x[k+1] = Phi x[k] + Gamma_old u_old + Gamma_new u_new, with u_old held over [0, tau) and
+    u_new over [tau, dt): the zero-order hold behind a computational delay shorter than a sample.
+    """
+    import scipy.linalg
+
+    A, B, _, _ = parts(sys)
+    n, m = A.shape[0], B.shape[1]
+    aug = np.block([[A, B], [np.zeros((m, n + m))]])
+    E1 = scipy.linalg.expm(aug * tau)
+    E2 = scipy.linalg.expm(aug * (dt - tau))
+    Phi2, G2 = E2[:n, :n], E2[:n, n:]
+    return Phi2 @ E1[:n, :n], Phi2 @ E1[:n, n:], G2
+
+
+def rig_loop_A(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S,
+               sensor_bandwidth_hz: float | None = None) -> np.ndarray:
+    """State matrix of the rig's sampled loop: the plant held between output updates, the
+    ADXL203 output filter, the discrete controller and ``delay_s`` of computational delay
+    (whole samples and a fraction: each output reaches the amplifiers ``delay_s`` after the
+    inputs it was computed from were sampled).
 
     ``controller`` is a ``rig.runner.DiscreteController``. Spectral radius < 1: stable.
     """
-    from rig.statespace import c2d
     from rig.accelerometers import BANDWIDTH_HZ
 
     dt = controller.dt
-    Ad, Bd, C, D = parts(c2d(plant.ss(CONTROL_INPUTS), dt))
+    if not (np.isfinite(delay_s) and delay_s >= 0):
+        raise ValueError(f"computational delay {delay_s!r} s: must be a finite, non-negative time")
+    n_whole = int(np.floor(delay_s / dt + 1e-9))
+    tau = max(0.0, delay_s - n_whole * dt)
+    P = plant.ss(CONTROL_INPUTS)
+    Ad, G_old, G_new = held_input_split(P, dt, tau)
+    _, _, C, D = parts(P)
     a = np.exp(-2 * np.pi * (BANDWIDTH_HZ if sensor_bandwidth_hz is None else sensor_bandwidth_hz) * dt)
     Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
-    nx, nk, ny, nu = Ad.shape[0], Ak.shape[0], C.shape[0], Bd.shape[1]
-    nd = nu * delay_samples
-    Z = np.zeros
-    # state [x; s_prev; xk; z_1..z_d], z_1 the oldest command (applied now)
-    n = nx + ny + nk + nd
+    nx, nk, ny, nu = Ad.shape[0], Ak.shape[0], C.shape[0], G_new.shape[1]
+    nq = n_whole + 1  # commands c[k-n-1] .. c[k-1] kept: the one still applied and those queued
+    # state [x; s_prev; xk; q_0..q_n], q_0 = c[k-n-1], the command held at the sample's start
+    n = nx + ny + nk + nu * nq
     M = np.zeros((n, n))
-    ix, isx, ik, iz = slice(0, nx), slice(nx, nx + ny), slice(nx + ny, nx + ny + nk), slice(nx + ny + nk, n)
-    Sel = Z((nu, nd))
-    if nd:
-        Sel[:, :nu] = np.eye(nu)  # u_applied = z_1
-    # s[k] = a s_prev + (1 - a)(C x + D u_applied)
-    s_row = np.hstack([(1 - a) * C, a * np.eye(ny), Z((ny, nk)), (1 - a) * D @ Sel])
+    ix, isx, ik = slice(0, nx), slice(nx, nx + ny), slice(nx + ny, nx + ny + nk)
+    iq = [slice(nx + ny + nk + nu * i, nx + ny + nk + nu * (i + 1)) for i in range(nq)]
+    # s[k] = a s_prev + (1 - a)(C x + D u), u the command held as the sample is taken (q_0)
+    s_row = np.zeros((ny, n))
+    s_row[:, ix], s_row[:, isx], s_row[:, iq[0]] = (1 - a) * C, a * np.eye(ny), (1 - a) * D
     c_row = Dk @ s_row  # c[k] = Ck xk + Dk s[k]
     c_row[:, ik] += Ck
     M[ix, ix] = Ad
-    M[ix, iz] = Bd @ Sel
+    M[ix, iq[0]] = G_old
+    if n_whole:
+        M[ix, iq[1]] += G_new  # c[k-n] is written tau into sample k
+    else:
+        M[ix] += G_new @ c_row
     M[isx] = s_row
     M[ik] = Bk @ s_row
     M[ik, ik] += Ak
-    if nd:
-        shift = np.zeros((nd, n))
-        shift[:nd - nu, nx + ny + nk + nu:] = np.eye(nd - nu)
-        shift[nd - nu:] = c_row
-        M[iz] = shift
+    for i in range(nq - 1):
+        M[iq[i], iq[i + 1]] = np.eye(nu)
+    M[iq[-1]] = c_row
     return M
 
 
-def rig_loop_stable(plant: ModalModel, controller, delay_samples: int = 1) -> tuple[bool, float]:
+def rig_loop_stable(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S) -> tuple[bool, float]:
     """(stable, spectral radius) of the rig's sampled loop."""
-    rho, _ = rig_loop_worst(plant, controller, delay_samples)
+    rho, _ = rig_loop_worst(plant, controller, delay_s)
     return rho < 1.0, rho
 
 
-def rig_loop_worst(plant: ModalModel, controller, delay_samples: int = 1) -> tuple[float, float]:
+def rig_loop_worst(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S) -> tuple[float, float]:
     """(spectral radius, frequency in Hz of that eigenvalue) of the rig's sampled loop."""
-    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_samples))
+    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_s))
     i = int(np.argmax(np.abs(z)))
     return float(np.abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * controller.dt))
 

@@ -8,9 +8,13 @@ substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of
 2. computes the four outputs: disturbance volts on the gust pair (a precomputed signal, or a
    function of what was just measured), control volts on the aileron pair from an optional
    discrete-time controller,
-3. writes the outputs computed ``delay_samples`` samples earlier (default one: the real-time
-   target writes its result on the next tick), held constant over the sample (zero-order hold),
+3. writes the outputs ``delay_s`` after the inputs they were computed from (default
+   ``rig.daq.COMPUTE_DELAY_S``, one physics step: the real-time target writes its result in the
+   same tick, after its execution time), each held until the next is written (zero-order hold),
 4. converts volts to voice-coil force with the drive chain and steps the physics.
+
+A delay of whole samples plus a fraction: the output computed at sample k is written at substep
+``delay_s / h`` after t_k; the physics substeps before it still see the previous output.
 
 AO order is ``rig.article.STINGERS``: gust_left, aileron_left, gust_right, aileron_right;
 disturbance input 1 is gust_left, 2 is gust_right; control output 1 is aileron_left, 2 is
@@ -336,11 +340,9 @@ class Rig:
     a run's ``seed`` drives everything random within the run (sensor noise, drift, white noise).
     """
 
-    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_samples: int = 1,
+    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float = daq.COMPUTE_DELAY_S,
                  actuator_calibration=None, interlock: Interlock | None = None, tare_s: float = TARE_S,
                  noise_cov_v2: np.ndarray | None = None, pose_rate_hz: float = POSE_RATE_HZ):
-        if int(delay_samples) != delay_samples or delay_samples < 0:
-            raise RigInputError(f"delay of {delay_samples!r} samples: must be a non-negative integer")
         if not (math.isfinite(tare_s) and tare_s >= 0):
             raise RigInputError(f"tare of {tare_s!r} s: must be a non-negative number of seconds")
         self.article = article
@@ -351,11 +353,17 @@ class Rig:
         self.substeps = int(round(self.dt / h))
         if self.substeps < 1 or not math.isclose(self.substeps * h, self.dt, rel_tol=1e-9):
             raise RigInputError(f"physics step {h} s does not divide the DAQ sample period {self.dt} s")
+        steps = delay_s / h if isinstance(delay_s, (int, float)) and math.isfinite(delay_s) else -1.0
+        if steps < 0 or abs(steps - round(steps)) > 1e-6:
+            raise RigInputError(f"computational delay of {delay_s!r} s: must be a non-negative multiple of "
+                                f"the physics step {h:g} s")
+        # Whole samples of delay, and the substep of the sample at which the output is written.
+        self.delay, self.delay_substeps = divmod(int(round(steps)), self.substeps)
+        self.delay_s = float(round(steps) * h)
         self.hardware_seed = hardware_seed
         self.units = actuators.make_units(seed=hardware_seed)
         actuators.apply_stiction(self.model, self.units)
         self.actuator_calibration = actuator_calibration or actuators.ActuatorCalibration.nominal(self.units)
-        self.delay = int(delay_samples)
         self.interlock = interlock or Interlock()
         self.n_tare = int(round(tare_s * self.rate_hz))
         self.noise_cov_v2 = noise_cov_v2
@@ -446,7 +454,7 @@ class Rig:
             "configuration": self.article.config.id, "configuration_name": self.article.config.name,
             "controller": getattr(controller, "name", "none") if controller is not None else "none",
             "controller_output_unit": getattr(controller, "output_unit", "") if controller is not None else "",
-            "seed": seed, "hardware_seed": self.hardware_seed, "delay_samples": self.delay,
+            "seed": seed, "hardware_seed": self.hardware_seed, "compute_delay_s": self.delay_s,
             "tare_s": self.n_tare / self.rate_hz, "requested_samples": n, "recorded_samples": rec.k,
             "physics_timestep_s": float(self.model.opt.timestep), "substeps": self.substeps,
             "path": "rollout" if fast else "loop", "ao_clipped_samples": rec.clipped,
@@ -470,6 +478,8 @@ class Rig:
                   cvolts=None) -> None:
         m, sd, ctrl = self.model, data.sensordata, data.ctrl
         nstep, n_tare, dly, total = self.substeps, self.n_tare, self.delay, self.n_tare + n
+        split = self.delay_substeps  # substeps of each sample still under the previous output
+        f_prev = np.zeros(4)
         ai, fi, ei, coil = self.accel_idx, self.force_idx, self.encoder_idx, self.coil_ids
         # Per-sample twins of the hardware models (the same arithmetic, without the per-call
         # checks that dominate at 4-element sizes; tests hold them equal to the originals).
@@ -514,12 +524,19 @@ class Rig:
             ring[j % (dly + 1)] = out
             ao = rec.ao_out(ring[(j - dly) % (dly + 1)] if j >= dly else zero)
             f = drive.step(ao)
-            ctrl[coil] = f
             if k >= 0:
                 rec.sample(k, ao, av, y, sd[fi], sd[ei], f, saturated)
                 if k % self.pose_every == 0:
                     rec.pose(k, data.qpos)
-            mujoco.mj_step(m, data, nstep)
+            if split:
+                ctrl[coil] = f_prev
+                mujoco.mj_step(m, data, split)
+                ctrl[coil] = f
+                mujoco.mj_step(m, data, nstep - split)
+                f_prev = f
+            else:
+                ctrl[coil] = f
+                mujoco.mj_step(m, data, nstep)
             t_end += nstep * h
             if data.time < t_end - 1e-9:
                 raise _Abort(f"MuJoCo reset the unstable simulation {_when((j - n_tare) * self.dt)}")
@@ -539,7 +556,9 @@ class Rig:
         ao = daq.quantize(wanted[:total])
         force = chain.run(ao) if total else np.zeros((0, 4))  # the same as per-sample chain.step
         ctrl = np.zeros((total * nstep, m.nu))
-        ctrl[:, self.coil_ids] = np.repeat(force, nstep, axis=0)
+        # Each sample's force reaches the coils ``delay_substeps`` into the sample.
+        split = self.delay_substeps
+        ctrl[split:, self.coil_ids] = np.repeat(force, nstep, axis=0)[:total * nstep - split]
 
         state = np.empty(self.nstate)
         mujoco.mj_getState(m, data, state, self.state_spec)

@@ -1,4 +1,4 @@
-"""The article model: loads from the committed MJCF, hangs statically, suspension below 1.5 Hz."""
+"""The article model: loads from the committed MJCF, hangs statically, suspension at 1.1 Hz or below, every mode damped."""
 
 import mujoco
 import numpy as np
@@ -43,11 +43,43 @@ def test_equilibrium_is_static(nominal):
         assert d.sensor(f"force_{s}").data[0] == pytest.approx(-nominal.params["stinger"]["armature_mass"] * 9.81, rel=1e-3)
 
 
-def test_rigid_body_modes_below_1p5_hz(nominal):
-    modes = modal.normal_modes(nominal.model, nominal.qpos_eq)
+RIGID_BODY_MAX_HZ = 1.1  # Callahan 2019: the suspension modes lie "at around 1 Hz or below"
+MIN_DAMPING_RATIO = 0.0005  # every mode of the suspended article has some damping
+
+
+def _as_stepped_modes(model: mujoco.MjModel, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(frequencies in Hz, damping ratios) of every oscillatory pole of the model as stepped."""
+    d = mujoco.MjData(model)
+    d.qpos[:] = qpos
+    mujoco.mj_forward(model, d)
+    A = np.zeros((2 * model.nv + model.na,) * 2)
+    mujoco.mjd_transitionFD(model, d, 1e-6, True, A, None, None, None)
+    lam = np.log(np.linalg.eigvals(A).astype(complex)) / model.opt.timestep
+    osc = lam[lam.imag > 1e-6]
+    o = np.argsort(np.abs(osc))
+    return np.abs(osc[o]) / (2 * np.pi), -osc[o].real / np.abs(osc[o])
+
+
+@pytest.mark.parametrize("cid", range(7))
+def test_rigid_body_modes_at_1p1_hz_or_below(prm, configs, cid):
+    from rig.build import build_article
+
+    article = build_article(prm, configs[cid])
+    modes = modal.normal_modes(article.model, article.qpos_eq)
     rigid = modes.frequencies_hz[:6]
-    assert np.all(rigid < 1.5), rigid
+    assert np.all(rigid <= RIGID_BODY_MAX_HZ), rigid
     assert modes.frequencies_hz[6] > 3.0  # the first elastic mode is well clear
+
+
+def test_every_mode_of_the_exported_mjcf_is_damped(nominal):
+    # Plain MuJoCo on the committed scene, linearised as stepped: no mode without damping
+    # (the yaw pendulum had none before the feet were damped sideways), none above 1.1 Hz
+    # among the six suspension modes.
+    model = mujoco.MjModel.from_xml_path(str(MODEL_DIR / "scene.xml"))
+    f, zeta = _as_stepped_modes(model, model.key("equilibrium").qpos)
+    assert len(f) == model.nv  # every mode oscillates: no free drift, no overdamped pair
+    assert zeta.min() >= MIN_DAMPING_RATIO, (f[np.argmin(zeta)], zeta.min())
+    assert np.all(f[:6] <= RIGID_BODY_MAX_HZ) and f[6] > 3.0, f[:7]
 
 
 def test_too_long_a_step_is_refused_before_simulating(prm, configs):

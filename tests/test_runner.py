@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import h5py
+import mujoco
 import numpy as np
 import pytest
 from rerun.chunk import RrdReader
@@ -128,10 +129,11 @@ def test_open_loop_chirp_records_every_channel(chirp_run, rig):
         assert len(ch.data) == 500 and np.all(np.isfinite(ch.data)), name
     np.testing.assert_allclose(np.diff(run["time"]), 1 / RATE)
     assert run.channels["drive_v"].columns == STINGERS
-    # Drive: the chirp on the gust pair, one sample late (the computational delay), 16-bit codes.
+    # Drive: the chirp on the gust pair, written in its own sample (the computational delay is a
+    # fraction of a sample), 16-bit codes.
     drive = run["drive_v"]
-    np.testing.assert_array_equal(drive[0], 0)
-    np.testing.assert_allclose(drive[1:, [0, 2]], daq.quantize(volts[:-1]))
+    assert run.metadata["compute_delay_s"] == daq.COMPUTE_DELAY_S
+    np.testing.assert_allclose(drive[:, [0, 2]], daq.quantize(volts))
     assert np.all(drive[:, [1, 3]] == 0)
     # The article moves: accelerations (tared: about zero at the start), force gauges, encoders.
     assert np.all(np.abs(run["accel_in_s2"][:25].mean(axis=0)) < 10) and run["accel_in_s2"].std(axis=0).min() > 5
@@ -178,21 +180,40 @@ def test_closed_loop_runs_and_differs_from_open_loop(chirp_run, rig):
     assert np.abs(closed["accel_in_s2"] - open_loop["accel_in_s2"]).max() > 5.0
 
 
-def test_delay_of_one_sample(rig):
-    # A static gain from the measurement to the aileron drive (volts): the drive follows y one
-    # sample late by default, at once with no delay, two samples late with two.
+def test_computational_delay(rig):
+    # A static gain from the measurement to the aileron drive (volts): the drive follows y in the
+    # same sample with the default delay (a fraction of a sample) or none, and whole samples late
+    # with a delay of whole samples (plus a fraction).
     volts = signals.excitation("step", 0.3, 1.0)
     g = 0.01  # V per in/s^2
-    for delay in (1, 0, 2):
-        r = runner.Rig(rig.article, delay_samples=delay).run(volts, _static_gain(g), seed=1)
+    h = rig.model.opt.timestep
+    for delay_s, late in ((daq.COMPUTE_DELAY_S, 0), (0.0, 0), (1 / RATE, 1), (2 / RATE + 3 * h, 2)):
+        r = runner.Rig(rig.article, delay_s=delay_s).run(volts, _static_gain(g), seed=1)
         y, drive = r["accel_in_s2"], r["drive_v"]
-        np.testing.assert_array_equal(drive[:delay, 1], 0)
-        np.testing.assert_allclose(drive[delay:, 1], daq.quantize(g * y[:len(y) - delay, 0]), atol=1e-12)
-        np.testing.assert_allclose(drive[delay:, 3], daq.quantize(g * y[:len(y) - delay, 2]), atol=1e-12)
-    # The step in the disturbance itself reaches the coils one sample after it is commanded.
+        assert r.metadata["compute_delay_s"] == pytest.approx(delay_s)
+        np.testing.assert_array_equal(drive[:late, 1], 0)
+        np.testing.assert_allclose(drive[late:, 1], daq.quantize(g * y[:len(y) - late, 0]), atol=1e-12)
+        np.testing.assert_allclose(drive[late:, 3], daq.quantize(g * y[:len(y) - late, 2]), atol=1e-12)
+    # The step in the disturbance reaches the coils in the sample it is commanded, one physics
+    # step into it: stepping MuJoCo by hand with the recorded forces, each switched on one
+    # substep into its sample, gives the recorded poses; switched on at the sample's start, not.
     k0 = int(np.argmax(volts[:, 0] > 0))
-    coil = rig.run(volts, seed=1)["coil_force_n"][:, 0]
-    assert r.n == 150 and np.all(coil[:k0 + 1] == 0) and coil[k0 + 1] > 0.5
+    run = rig.run(volts, seed=1)
+    coil = run["coil_force_n"]
+    assert r.n == 150 and np.all(coil[:k0, 0] == 0) and coil[k0, 0] > 0.5
+    forces = np.repeat(np.vstack([np.zeros((rig.n_tare, 4)), coil]), rig.substeps, axis=0)
+    for split, agrees in ((1, True), (0, False)):
+        data = rig.article_data()
+        poses = []
+        for j, f in enumerate(np.vstack([np.zeros((split, 4)), forces])[:len(forces)]):
+            if j % rig.substeps == 0 and j // rig.substeps >= rig.n_tare:
+                poses.append(data.qpos.copy())
+            data.ctrl[rig.coil_ids] = f
+            mujoco.mj_step(rig.model, data)
+        poses = np.array(poses)[::rig.pose_every]
+        assert np.allclose(poses, run.poses_qpos, atol=1e-8) == agrees, split
+    loop = rig.run(volts, seed=1, rollout=False)  # the per-sample loop splits the sample alike
+    np.testing.assert_allclose(loop.poses_qpos, run.poses_qpos, atol=1e-8)
 
 
 def test_callable_disturbance_sees_the_measurements(rig):
@@ -260,8 +281,10 @@ def test_bad_inputs_refused(rig):
         runner.DiscreteController(np.zeros((2, 2)), np.zeros((1, 4)), np.zeros((2, 2)), np.zeros((2, 4)), 1 / RATE)
     with pytest.raises(runner.RigInputError, match=r"unknown controller 'pid'.*none, demo-velocity-feedback"):
         runner.load_controller("pid")
-    with pytest.raises(runner.RigInputError, match="delay of -1 samples"):
-        runner.Rig(rig.article, delay_samples=-1)
+    with pytest.raises(runner.RigInputError, match="computational delay of -0.001 s"):
+        runner.Rig(rig.article, delay_s=-0.001)
+    with pytest.raises(runner.RigInputError, match=r"computational delay of 0.0001 s: must be a non-negative multiple"):
+        runner.Rig(rig.article, delay_s=1e-4)
 
 
 def test_controller_file_round_trip(tmp_path):

@@ -89,10 +89,10 @@
   </asset>
 
   <worldbody>
-    <site name="anchor_fwd_left" size="0.015" pos="0.18 0.05 2.06092"/>
-    <site name="anchor_fwd_right" size="0.015" pos="0.18 -0.05 2.06092"/>
-    <site name="anchor_aft_left" size="0.015" pos="-0.18 0.05 2.06092"/>
-    <site name="anchor_aft_right" size="0.015" pos="-0.18 -0.05 2.06092"/>
+    <site name="anchor_fwd_left" size="0.015" pos="0.18 0.05 1.94092"/>
+    <site name="anchor_fwd_right" size="0.015" pos="0.18 -0.05 1.94092"/>
+    <site name="anchor_aft_left" size="0.015" pos="-0.18 0.05 1.94092"/>
+    <site name="anchor_aft_right" size="0.015" pos="-0.18 -0.05 1.94092"/>
     <body name="fuselage_centre" pos="0 0 1.2">
       <joint name="susp_x" type="slide" axis="1 0 0"/>
       <joint name="susp_y" type="slide" axis="0 1 0"/>
@@ -107,10 +107,10 @@
       <geom name="leg_fwd_right" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_fwd_right"/>
       <geom name="leg_aft_left" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_aft_left"/>
       <geom name="leg_aft_right" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="leg_aft_right"/>
-      <site name="leg_fwd_left_foot" size="0.01" pos="0.18 0.05 0.260918"/>
-      <site name="leg_fwd_right_foot" size="0.01" pos="0.18 -0.05 0.260918"/>
-      <site name="leg_aft_left_foot" size="0.01" pos="-0.18 0.05 0.260918"/>
-      <site name="leg_aft_right_foot" size="0.01" pos="-0.18 -0.05 0.260918"/>
+      <site name="leg_fwd_left_foot" size="0.01" pos="0.18 0.05 0.140919"/>
+      <site name="leg_fwd_right_foot" size="0.01" pos="0.18 -0.05 0.140919"/>
+      <site name="leg_aft_left_foot" size="0.01" pos="-0.18 0.05 0.140919"/>
+      <site name="leg_aft_right_foot" size="0.01" pos="-0.18 -0.05 0.140919"/>
       <body name="fuselage_fwd_1" pos="0.4 0 0">
         <joint name="fuselage_fwd_1_bending" stiffness="905627" damping="96.09" axis="0 1 0"/>
         <joint name="fuselage_fwd_1_torsion" stiffness="46792.6" damping="4.96485" axis="1 0 0"/>
@@ -326,257 +326,297 @@
   </worldbody>
 
   <tendon>
-    <spatial name="spring_fwd_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.353401">
+    <spatial name="spring_fwd_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.355602">
       <site site="anchor_fwd_left"/>
       <site site="leg_fwd_left_foot"/>
     </spatial>
-    <spatial name="spring_fwd_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.353401">
+    <spatial name="spring_fwd_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.355602">
       <site site="anchor_fwd_right"/>
       <site site="leg_fwd_right_foot"/>
     </spatial>
-    <spatial name="spring_aft_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.224877">
+    <spatial name="spring_aft_left" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.227077">
       <site site="anchor_aft_left"/>
       <site site="leg_aft_left_foot"/>
     </spatial>
-    <spatial name="spring_aft_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.224877">
+    <spatial name="spring_aft_right" width="0.006" stiffness="600" damping="3" rgba="0.3 0.3 0.35 1" springlength="0.227077">
       <site site="anchor_aft_right"/>
       <site site="leg_aft_right_foot"/>
     </spatial>
-    <spatial name="stinger_gust_left" rgba="0.85 0.85 0.2 1" springlength="0.106594">
+    <spatial name="stinger_gust_left" rgba="0.85 0.85 0.2 1" springlength="0.106595">
       <site site="gust_left_rod"/>
       <site site="gust_left_attach"/>
     </spatial>
-    <spatial name="stinger_aileron_left" rgba="0.85 0.85 0.2 1" springlength="0.111588">
+    <spatial name="stinger_aileron_left" rgba="0.85 0.85 0.2 1" springlength="0.111587">
       <site site="aileron_left_rod"/>
       <site site="aileron_left_attach"/>
     </spatial>
-    <spatial name="stinger_gust_right" rgba="0.85 0.85 0.2 1" springlength="0.106594">
+    <spatial name="stinger_gust_right" rgba="0.85 0.85 0.2 1" springlength="0.106595">
       <site site="gust_right_rod"/>
       <site site="gust_right_attach"/>
     </spatial>
-    <spatial name="stinger_aileron_right" rgba="0.85 0.85 0.2 1" springlength="0.111588">
+    <spatial name="stinger_aileron_right" rgba="0.85 0.85 0.2 1" springlength="0.111587">
       <site site="aileron_right_rod"/>
       <site site="aileron_right_attach"/>
     </spatial>
-    <fixed name="modal_damper_bending_1_sym" damping="6.60423" springlength="0">
-      <joint joint="susp_z" coef="-0.20615"/>
-      <joint joint="fuselage_fwd_1_bending" coef="0.150591"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.0653999"/>
-      <joint joint="fuselage_aft_1_bending" coef="-0.345383"/>
-      <joint joint="fuselage_aft_2_bending" coef="-0.141886"/>
-      <joint joint="fuselage_wing_mount_heave" coef="1.93811"/>
-      <joint joint="wing_left_1_bending" coef="0.467169"/>
-      <joint joint="wing_left_2_bending" coef="0.40392"/>
-      <joint joint="wing_left_3_bending" coef="0.340393"/>
-      <joint joint="wing_left_4_bending" coef="0.277474"/>
-      <joint joint="wing_left_5_bending" coef="0.216509"/>
-      <joint joint="wing_left_6_bending" coef="0.159207"/>
-      <joint joint="wing_left_7_bending" coef="0.107533"/>
-      <joint joint="wing_left_8_bending" coef="0.0636122"/>
-      <joint joint="wing_left_9_bending" coef="0.029628"/>
-      <joint joint="wing_right_1_bending" coef="-0.467169"/>
-      <joint joint="wing_right_2_bending" coef="-0.40392"/>
-      <joint joint="wing_right_3_bending" coef="-0.340393"/>
-      <joint joint="wing_right_4_bending" coef="-0.277474"/>
-      <joint joint="wing_right_5_bending" coef="-0.216509"/>
-      <joint joint="wing_right_6_bending" coef="-0.159207"/>
-      <joint joint="wing_right_7_bending" coef="-0.107533"/>
-      <joint joint="wing_right_8_bending" coef="-0.0636122"/>
-      <joint joint="wing_right_9_bending" coef="-0.029628"/>
-      <joint joint="gust_left_armature" coef="0.022036"/>
-      <joint joint="aileron_left_armature" coef="0.0442178"/>
-      <joint joint="gust_right_armature" coef="0.022036"/>
-      <joint joint="aileron_right_armature" coef="0.0442178"/>
+    <fixed name="leg_fwd_left_foot_damper_x" damping="3" springlength="0">
+      <joint joint="susp_x" coef="1"/>
+      <joint joint="susp_pitch" coef="0.140916"/>
+      <joint joint="susp_yaw" coef="-0.05"/>
     </fixed>
-    <fixed name="modal_damper_bending_1_asym" damping="9.99039" springlength="0">
-      <joint joint="susp_y" coef="-0.0769779"/>
-      <joint joint="susp_roll" coef="0.12582"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="0.149436"/>
-      <joint joint="fuselage_aft_1_torsion" coef="0.294039"/>
-      <joint joint="wing_left_1_bending" coef="-0.31702"/>
-      <joint joint="wing_left_2_bending" coef="-0.283545"/>
-      <joint joint="wing_left_3_bending" coef="-0.247016"/>
-      <joint joint="wing_left_4_bending" coef="-0.20781"/>
-      <joint joint="wing_left_5_bending" coef="-0.166978"/>
-      <joint joint="wing_left_6_bending" coef="-0.126122"/>
-      <joint joint="wing_left_7_bending" coef="-0.0872745"/>
-      <joint joint="wing_left_8_bending" coef="-0.0527569"/>
-      <joint joint="wing_left_9_bending" coef="-0.0250475"/>
-      <joint joint="wing_left_10_bending" coef="-0.00665223"/>
-      <joint joint="wing_right_1_bending" coef="-0.31702"/>
-      <joint joint="wing_right_2_bending" coef="-0.283545"/>
-      <joint joint="wing_right_3_bending" coef="-0.247016"/>
-      <joint joint="wing_right_4_bending" coef="-0.20781"/>
-      <joint joint="wing_right_5_bending" coef="-0.166978"/>
-      <joint joint="wing_right_6_bending" coef="-0.126122"/>
-      <joint joint="wing_right_7_bending" coef="-0.0872745"/>
-      <joint joint="wing_right_8_bending" coef="-0.0527569"/>
-      <joint joint="wing_right_9_bending" coef="-0.0250475"/>
-      <joint joint="wing_right_10_bending" coef="-0.00665223"/>
-      <joint joint="gust_left_armature" coef="-0.0100834"/>
-      <joint joint="aileron_left_armature" coef="-0.0345067"/>
-      <joint joint="gust_right_armature" coef="0.0100834"/>
-      <joint joint="aileron_right_armature" coef="0.0345067"/>
+    <fixed name="leg_fwd_left_foot_damper_y" damping="3" springlength="0">
+      <joint joint="susp_y" coef="1"/>
+      <joint joint="susp_roll" coef="-0.140916"/>
+      <joint joint="susp_yaw" coef="0.18"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_sym" damping="9.79288" springlength="0">
-      <joint joint="susp_z" coef="0.0407789"/>
-      <joint joint="susp_pitch" coef="0.02149"/>
-      <joint joint="fuselage_fwd_1_bending" coef="0.0505087"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.0227121"/>
-      <joint joint="fuselage_aft_1_bending" coef="0.158299"/>
-      <joint joint="fuselage_aft_2_bending" coef="0.0686002"/>
-      <joint joint="fuselage_wing_mount_heave" coef="0.106079"/>
-      <joint joint="fuselage_wing_mount_pitch" coef="-0.335629"/>
-      <joint joint="wing_left_1_bending" coef="0.0226365"/>
-      <joint joint="wing_left_1_torsion" coef="-0.159423"/>
-      <joint joint="wing_left_2_bending" coef="0.019311"/>
-      <joint joint="wing_left_2_torsion" coef="-0.155067"/>
-      <joint joint="wing_left_3_bending" coef="0.0160166"/>
-      <joint joint="wing_left_3_torsion" coef="-0.147567"/>
-      <joint joint="wing_left_4_bending" coef="0.0128148"/>
-      <joint joint="wing_left_4_torsion" coef="-0.136986"/>
-      <joint joint="wing_left_5_bending" coef="0.00979083"/>
-      <joint joint="wing_left_5_torsion" coef="-0.123464"/>
-      <joint joint="wing_left_6_bending" coef="0.00703898"/>
-      <joint joint="wing_left_6_torsion" coef="-0.107216"/>
-      <joint joint="wing_left_7_bending" coef="0.00464896"/>
-      <joint joint="wing_left_7_torsion" coef="-0.0885457"/>
-      <joint joint="wing_left_8_torsion" coef="-0.0679284"/>
-      <joint joint="wing_left_9_torsion" coef="-0.0458551"/>
-      <joint joint="wing_left_10_torsion" coef="-0.0229097"/>
-      <joint joint="wing_right_1_bending" coef="-0.0226365"/>
-      <joint joint="wing_right_1_torsion" coef="-0.159423"/>
-      <joint joint="wing_right_2_bending" coef="-0.019311"/>
-      <joint joint="wing_right_2_torsion" coef="-0.155067"/>
-      <joint joint="wing_right_3_bending" coef="-0.0160166"/>
-      <joint joint="wing_right_3_torsion" coef="-0.147567"/>
-      <joint joint="wing_right_4_bending" coef="-0.0128148"/>
-      <joint joint="wing_right_4_torsion" coef="-0.136986"/>
-      <joint joint="wing_right_5_bending" coef="-0.00979083"/>
-      <joint joint="wing_right_5_torsion" coef="-0.123464"/>
-      <joint joint="wing_right_6_bending" coef="-0.00703898"/>
-      <joint joint="wing_right_6_torsion" coef="-0.107216"/>
-      <joint joint="wing_right_7_bending" coef="-0.00464896"/>
-      <joint joint="wing_right_7_torsion" coef="-0.0885457"/>
-      <joint joint="wing_right_8_torsion" coef="-0.0679284"/>
-      <joint joint="wing_right_9_torsion" coef="-0.0458551"/>
-      <joint joint="wing_right_10_torsion" coef="-0.0229097"/>
-      <joint joint="gust_left_armature" coef="0.0283132"/>
-      <joint joint="aileron_left_armature" coef="-0.0490934"/>
-      <joint joint="gust_right_armature" coef="0.0283132"/>
-      <joint joint="aileron_right_armature" coef="-0.0490934"/>
+    <fixed name="leg_fwd_right_foot_damper_x" damping="3" springlength="0">
+      <joint joint="susp_x" coef="1"/>
+      <joint joint="susp_pitch" coef="0.140916"/>
+      <joint joint="susp_yaw" coef="0.05"/>
+    </fixed>
+    <fixed name="leg_fwd_right_foot_damper_y" damping="3" springlength="0">
+      <joint joint="susp_y" coef="1"/>
+      <joint joint="susp_roll" coef="-0.140916"/>
+      <joint joint="susp_yaw" coef="0.18"/>
+    </fixed>
+    <fixed name="leg_aft_left_foot_damper_x" damping="3" springlength="0">
+      <joint joint="susp_x" coef="1"/>
+      <joint joint="susp_pitch" coef="0.140921"/>
+      <joint joint="susp_yaw" coef="-0.05"/>
+    </fixed>
+    <fixed name="leg_aft_left_foot_damper_y" damping="3" springlength="0">
+      <joint joint="susp_y" coef="1"/>
+      <joint joint="susp_roll" coef="-0.140921"/>
+      <joint joint="susp_yaw" coef="-0.18"/>
+    </fixed>
+    <fixed name="leg_aft_right_foot_damper_x" damping="3" springlength="0">
+      <joint joint="susp_x" coef="1"/>
+      <joint joint="susp_pitch" coef="0.140921"/>
+      <joint joint="susp_yaw" coef="0.05"/>
+    </fixed>
+    <fixed name="leg_aft_right_foot_damper_y" damping="3" springlength="0">
+      <joint joint="susp_y" coef="1"/>
+      <joint joint="susp_roll" coef="-0.140921"/>
+      <joint joint="susp_yaw" coef="-0.18"/>
+    </fixed>
+    <fixed name="modal_damper_bending_1_sym" damping="6.60711" springlength="0">
+      <joint joint="susp_z" coef="0.20661"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.151703"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.0658827"/>
+      <joint joint="fuselage_aft_1_bending" coef="0.348103"/>
+      <joint joint="fuselage_aft_2_bending" coef="0.143005"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-1.93569"/>
+      <joint joint="wing_left_1_bending" coef="-0.466981"/>
+      <joint joint="wing_left_2_bending" coef="-0.403778"/>
+      <joint joint="wing_left_3_bending" coef="-0.34029"/>
+      <joint joint="wing_left_4_bending" coef="-0.277402"/>
+      <joint joint="wing_left_5_bending" coef="-0.216462"/>
+      <joint joint="wing_left_6_bending" coef="-0.159178"/>
+      <joint joint="wing_left_7_bending" coef="-0.107517"/>
+      <joint joint="wing_left_8_bending" coef="-0.0636046"/>
+      <joint joint="wing_left_9_bending" coef="-0.0296252"/>
+      <joint joint="wing_right_1_bending" coef="0.466981"/>
+      <joint joint="wing_right_2_bending" coef="0.403778"/>
+      <joint joint="wing_right_3_bending" coef="0.34029"/>
+      <joint joint="wing_right_4_bending" coef="0.277402"/>
+      <joint joint="wing_right_5_bending" coef="0.216462"/>
+      <joint joint="wing_right_6_bending" coef="0.159178"/>
+      <joint joint="wing_right_7_bending" coef="0.107517"/>
+      <joint joint="wing_right_8_bending" coef="0.0636046"/>
+      <joint joint="wing_right_9_bending" coef="0.0296252"/>
+      <joint joint="gust_left_armature" coef="-0.0220191"/>
+      <joint joint="aileron_left_armature" coef="-0.044209"/>
+      <joint joint="gust_right_armature" coef="-0.0220191"/>
+      <joint joint="aileron_right_armature" coef="-0.044209"/>
+    </fixed>
+    <fixed name="modal_damper_bending_1_asym" damping="9.85875" springlength="0">
+      <joint joint="susp_y" coef="0.0438515"/>
+      <joint joint="susp_roll" coef="-0.0930761"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="-0.148208"/>
+      <joint joint="fuselage_aft_1_torsion" coef="-0.291659"/>
+      <joint joint="wing_left_1_bending" coef="0.321734"/>
+      <joint joint="wing_left_2_bending" coef="0.287524"/>
+      <joint joint="wing_left_3_bending" coef="0.250288"/>
+      <joint joint="wing_left_4_bending" coef="0.210413"/>
+      <joint joint="wing_left_5_bending" coef="0.168959"/>
+      <joint joint="wing_left_6_bending" coef="0.127546"/>
+      <joint joint="wing_left_7_bending" coef="0.0882146"/>
+      <joint joint="wing_left_8_bending" coef="0.0533015"/>
+      <joint joint="wing_left_9_bending" coef="0.0252962"/>
+      <joint joint="wing_left_10_bending" coef="0.00671603"/>
+      <joint joint="wing_right_1_bending" coef="0.321734"/>
+      <joint joint="wing_right_2_bending" coef="0.287524"/>
+      <joint joint="wing_right_3_bending" coef="0.250288"/>
+      <joint joint="wing_right_4_bending" coef="0.210413"/>
+      <joint joint="wing_right_5_bending" coef="0.168959"/>
+      <joint joint="wing_right_6_bending" coef="0.127546"/>
+      <joint joint="wing_right_7_bending" coef="0.0882146"/>
+      <joint joint="wing_right_8_bending" coef="0.0533015"/>
+      <joint joint="wing_right_9_bending" coef="0.0252962"/>
+      <joint joint="wing_right_10_bending" coef="0.00671603"/>
+      <joint joint="gust_left_armature" coef="0.0103574"/>
+      <joint joint="aileron_left_armature" coef="0.0349023"/>
+      <joint joint="gust_right_armature" coef="-0.0103574"/>
+      <joint joint="aileron_right_armature" coef="-0.0349023"/>
+    </fixed>
+    <fixed name="modal_damper_torsion_1_sym" damping="9.79293" springlength="0">
+      <joint joint="susp_z" coef="-0.0407728"/>
+      <joint joint="susp_pitch" coef="-0.021213"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.0505858"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.0227435"/>
+      <joint joint="fuselage_aft_1_bending" coef="-0.158205"/>
+      <joint joint="fuselage_aft_2_bending" coef="-0.068558"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-0.105978"/>
+      <joint joint="fuselage_wing_mount_pitch" coef="0.335629"/>
+      <joint joint="wing_left_1_bending" coef="-0.0226376"/>
+      <joint joint="wing_left_1_torsion" coef="0.159423"/>
+      <joint joint="wing_left_2_bending" coef="-0.0193134"/>
+      <joint joint="wing_left_2_torsion" coef="0.155067"/>
+      <joint joint="wing_left_3_bending" coef="-0.0160198"/>
+      <joint joint="wing_left_3_torsion" coef="0.147567"/>
+      <joint joint="wing_left_4_bending" coef="-0.0128183"/>
+      <joint joint="wing_left_4_torsion" coef="0.136987"/>
+      <joint joint="wing_left_5_bending" coef="-0.00979421"/>
+      <joint joint="wing_left_5_torsion" coef="0.123464"/>
+      <joint joint="wing_left_6_bending" coef="-0.0070419"/>
+      <joint joint="wing_left_6_torsion" coef="0.107216"/>
+      <joint joint="wing_left_7_bending" coef="-0.00465122"/>
+      <joint joint="wing_left_7_torsion" coef="0.0885458"/>
+      <joint joint="wing_left_8_torsion" coef="0.0679285"/>
+      <joint joint="wing_left_9_torsion" coef="0.0458551"/>
+      <joint joint="wing_left_10_torsion" coef="0.0229097"/>
+      <joint joint="wing_right_1_bending" coef="0.0226376"/>
+      <joint joint="wing_right_1_torsion" coef="0.159423"/>
+      <joint joint="wing_right_2_bending" coef="0.0193134"/>
+      <joint joint="wing_right_2_torsion" coef="0.155067"/>
+      <joint joint="wing_right_3_bending" coef="0.0160198"/>
+      <joint joint="wing_right_3_torsion" coef="0.147567"/>
+      <joint joint="wing_right_4_bending" coef="0.0128183"/>
+      <joint joint="wing_right_4_torsion" coef="0.136987"/>
+      <joint joint="wing_right_5_bending" coef="0.00979421"/>
+      <joint joint="wing_right_5_torsion" coef="0.123464"/>
+      <joint joint="wing_right_6_bending" coef="0.0070419"/>
+      <joint joint="wing_right_6_torsion" coef="0.107216"/>
+      <joint joint="wing_right_7_bending" coef="0.00465122"/>
+      <joint joint="wing_right_7_torsion" coef="0.0885458"/>
+      <joint joint="wing_right_8_torsion" coef="0.0679285"/>
+      <joint joint="wing_right_9_torsion" coef="0.0458551"/>
+      <joint joint="wing_right_10_torsion" coef="0.0229097"/>
+      <joint joint="gust_left_armature" coef="-0.0283127"/>
+      <joint joint="aileron_left_armature" coef="0.0490928"/>
+      <joint joint="gust_right_armature" coef="-0.0283127"/>
+      <joint joint="aileron_right_armature" coef="0.0490928"/>
     </fixed>
     <fixed name="modal_damper_torsion_1_asym" damping="10.4043" springlength="0">
-      <joint joint="susp_roll" coef="0.0398443"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.00425148"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.0100068"/>
-      <joint joint="wing_left_1_bending" coef="0.024454"/>
-      <joint joint="wing_left_1_torsion" coef="-0.15391"/>
-      <joint joint="wing_left_2_bending" coef="0.0211809"/>
-      <joint joint="wing_left_2_torsion" coef="-0.152131"/>
-      <joint joint="wing_left_3_bending" coef="0.0178452"/>
-      <joint joint="wing_left_3_torsion" coef="-0.146764"/>
-      <joint joint="wing_left_4_bending" coef="0.0145063"/>
-      <joint joint="wing_left_4_torsion" coef="-0.137835"/>
-      <joint joint="wing_left_5_bending" coef="0.0112602"/>
-      <joint joint="wing_left_5_torsion" coef="-0.125458"/>
-      <joint joint="wing_left_6_bending" coef="0.00822296"/>
-      <joint joint="wing_left_6_torsion" coef="-0.10985"/>
-      <joint joint="wing_left_7_bending" coef="0.0055142"/>
-      <joint joint="wing_left_7_torsion" coef="-0.0913349"/>
-      <joint joint="wing_left_8_bending" coef="0.00324324"/>
-      <joint joint="wing_left_8_torsion" coef="-0.0704444"/>
-      <joint joint="wing_left_9_torsion" coef="-0.0477406"/>
-      <joint joint="wing_left_10_torsion" coef="-0.0239036"/>
-      <joint joint="wing_right_1_bending" coef="0.024454"/>
-      <joint joint="wing_right_1_torsion" coef="0.15391"/>
-      <joint joint="wing_right_2_bending" coef="0.0211809"/>
-      <joint joint="wing_right_2_torsion" coef="0.152131"/>
-      <joint joint="wing_right_3_bending" coef="0.0178452"/>
-      <joint joint="wing_right_3_torsion" coef="0.146764"/>
-      <joint joint="wing_right_4_bending" coef="0.0145063"/>
-      <joint joint="wing_right_4_torsion" coef="0.137835"/>
-      <joint joint="wing_right_5_bending" coef="0.0112602"/>
-      <joint joint="wing_right_5_torsion" coef="0.125458"/>
-      <joint joint="wing_right_6_bending" coef="0.00822296"/>
-      <joint joint="wing_right_6_torsion" coef="0.10985"/>
-      <joint joint="wing_right_7_bending" coef="0.0055142"/>
-      <joint joint="wing_right_7_torsion" coef="0.0913349"/>
-      <joint joint="wing_right_8_bending" coef="0.00324324"/>
-      <joint joint="wing_right_8_torsion" coef="0.0704444"/>
-      <joint joint="wing_right_9_torsion" coef="0.0477406"/>
-      <joint joint="wing_right_10_torsion" coef="0.0239036"/>
-      <joint joint="gust_left_armature" coef="0.0280434"/>
-      <joint joint="aileron_left_armature" coef="-0.0508031"/>
-      <joint joint="gust_right_armature" coef="-0.0280434"/>
-      <joint joint="aileron_right_armature" coef="0.0508031"/>
+      <joint joint="susp_roll" coef="-0.0401552"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.00424928"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.0100079"/>
+      <joint joint="wing_left_1_bending" coef="-0.0244556"/>
+      <joint joint="wing_left_1_torsion" coef="0.15391"/>
+      <joint joint="wing_left_2_bending" coef="-0.0211828"/>
+      <joint joint="wing_left_2_torsion" coef="0.152131"/>
+      <joint joint="wing_left_3_bending" coef="-0.0178473"/>
+      <joint joint="wing_left_3_torsion" coef="0.146765"/>
+      <joint joint="wing_left_4_bending" coef="-0.0145084"/>
+      <joint joint="wing_left_4_torsion" coef="0.137835"/>
+      <joint joint="wing_left_5_bending" coef="-0.0112621"/>
+      <joint joint="wing_left_5_torsion" coef="0.125458"/>
+      <joint joint="wing_left_6_bending" coef="-0.00822456"/>
+      <joint joint="wing_left_6_torsion" coef="0.10985"/>
+      <joint joint="wing_left_7_bending" coef="-0.0055154"/>
+      <joint joint="wing_left_7_torsion" coef="0.091335"/>
+      <joint joint="wing_left_8_bending" coef="-0.00324402"/>
+      <joint joint="wing_left_8_torsion" coef="0.0704445"/>
+      <joint joint="wing_left_9_torsion" coef="0.0477407"/>
+      <joint joint="wing_left_10_torsion" coef="0.0239036"/>
+      <joint joint="wing_right_1_bending" coef="-0.0244556"/>
+      <joint joint="wing_right_1_torsion" coef="-0.15391"/>
+      <joint joint="wing_right_2_bending" coef="-0.0211828"/>
+      <joint joint="wing_right_2_torsion" coef="-0.152131"/>
+      <joint joint="wing_right_3_bending" coef="-0.0178473"/>
+      <joint joint="wing_right_3_torsion" coef="-0.146765"/>
+      <joint joint="wing_right_4_bending" coef="-0.0145084"/>
+      <joint joint="wing_right_4_torsion" coef="-0.137835"/>
+      <joint joint="wing_right_5_bending" coef="-0.0112621"/>
+      <joint joint="wing_right_5_torsion" coef="-0.125458"/>
+      <joint joint="wing_right_6_bending" coef="-0.00822456"/>
+      <joint joint="wing_right_6_torsion" coef="-0.10985"/>
+      <joint joint="wing_right_7_bending" coef="-0.0055154"/>
+      <joint joint="wing_right_7_torsion" coef="-0.091335"/>
+      <joint joint="wing_right_8_bending" coef="-0.00324402"/>
+      <joint joint="wing_right_8_torsion" coef="-0.0704445"/>
+      <joint joint="wing_right_9_torsion" coef="-0.0477407"/>
+      <joint joint="wing_right_10_torsion" coef="-0.0239036"/>
+      <joint joint="gust_left_armature" coef="-0.0280432"/>
+      <joint joint="aileron_left_armature" coef="0.0508029"/>
+      <joint joint="gust_right_armature" coef="0.0280432"/>
+      <joint joint="aileron_right_armature" coef="-0.0508029"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_sym" damping="3.31154" springlength="0">
-      <joint joint="susp_z" coef="0.0506773"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-0.17749"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-0.0780331"/>
-      <joint joint="fuselage_aft_1_bending" coef="0.370467"/>
-      <joint joint="fuselage_aft_2_bending" coef="0.155587"/>
-      <joint joint="fuselage_wing_mount_heave" coef="-2.05891"/>
-      <joint joint="wing_left_1_bending" coef="-0.0701807"/>
-      <joint joint="wing_left_2_bending" coef="-0.0283781"/>
-      <joint joint="wing_left_4_bending" coef="0.0317407"/>
-      <joint joint="wing_left_5_bending" coef="0.0471219"/>
-      <joint joint="wing_left_6_bending" coef="0.0517655"/>
-      <joint joint="wing_left_7_bending" coef="0.0466357"/>
-      <joint joint="wing_left_8_bending" coef="0.0343406"/>
-      <joint joint="wing_right_1_bending" coef="0.0701807"/>
-      <joint joint="wing_right_2_bending" coef="0.0283781"/>
-      <joint joint="wing_right_4_bending" coef="-0.0317407"/>
-      <joint joint="wing_right_5_bending" coef="-0.0471219"/>
-      <joint joint="wing_right_6_bending" coef="-0.0517655"/>
-      <joint joint="wing_right_7_bending" coef="-0.0466357"/>
-      <joint joint="wing_right_8_bending" coef="-0.0343406"/>
-      <joint joint="gust_left_armature" coef="-0.0289009"/>
-      <joint joint="gust_right_armature" coef="-0.0289009"/>
+    <fixed name="modal_damper_bending_2_sym" damping="3.31159" springlength="0">
+      <joint joint="susp_z" coef="-0.0507132"/>
+      <joint joint="fuselage_fwd_1_bending" coef="0.178818"/>
+      <joint joint="fuselage_fwd_2_bending" coef="0.0786137"/>
+      <joint joint="fuselage_aft_1_bending" coef="-0.372962"/>
+      <joint joint="fuselage_aft_2_bending" coef="-0.15664"/>
+      <joint joint="fuselage_wing_mount_heave" coef="2.0578"/>
+      <joint joint="wing_left_1_bending" coef="0.0701829"/>
+      <joint joint="wing_left_2_bending" coef="0.0283903"/>
+      <joint joint="wing_left_4_bending" coef="-0.0317255"/>
+      <joint joint="wing_left_5_bending" coef="-0.0471103"/>
+      <joint joint="wing_left_6_bending" coef="-0.0517584"/>
+      <joint joint="wing_left_7_bending" coef="-0.0466324"/>
+      <joint joint="wing_left_8_bending" coef="-0.0343398"/>
+      <joint joint="wing_right_1_bending" coef="-0.0701829"/>
+      <joint joint="wing_right_2_bending" coef="-0.0283903"/>
+      <joint joint="wing_right_4_bending" coef="0.0317255"/>
+      <joint joint="wing_right_5_bending" coef="0.0471103"/>
+      <joint joint="wing_right_6_bending" coef="0.0517584"/>
+      <joint joint="wing_right_7_bending" coef="0.0466324"/>
+      <joint joint="wing_right_8_bending" coef="0.0343398"/>
+      <joint joint="gust_left_armature" coef="0.0289055"/>
+      <joint joint="gust_right_armature" coef="0.0289055"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_asym" damping="3.01363" springlength="0">
-      <joint joint="susp_roll" coef="-0.0428937"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.0457033"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.251696"/>
-      <joint joint="wing_left_1_bending" coef="0.0752508"/>
-      <joint joint="wing_left_2_bending" coef="0.0399808"/>
-      <joint joint="wing_left_2_torsion" coef="0.00255287"/>
-      <joint joint="wing_left_3_bending" coef="0.00600302"/>
-      <joint joint="wing_left_3_torsion" coef="0.00289397"/>
-      <joint joint="wing_left_4_bending" coef="-0.0233615"/>
-      <joint joint="wing_left_4_torsion" coef="0.00338109"/>
-      <joint joint="wing_left_5_bending" coef="-0.0443461"/>
-      <joint joint="wing_left_5_torsion" coef="0.00395839"/>
-      <joint joint="wing_left_6_bending" coef="-0.0541637"/>
-      <joint joint="wing_left_6_torsion" coef="0.00455186"/>
-      <joint joint="wing_left_7_bending" coef="-0.0521107"/>
-      <joint joint="wing_left_7_torsion" coef="0.00507771"/>
-      <joint joint="wing_left_8_bending" coef="-0.0401644"/>
-      <joint joint="wing_left_8_torsion" coef="0.00479263"/>
-      <joint joint="wing_left_9_bending" coef="-0.0229364"/>
-      <joint joint="wing_left_9_torsion" coef="0.00371982"/>
-      <joint joint="wing_left_10_bending" coef="-0.00702194"/>
-      <joint joint="wing_right_1_bending" coef="0.0752508"/>
-      <joint joint="wing_right_2_bending" coef="0.0399808"/>
-      <joint joint="wing_right_2_torsion" coef="-0.00255287"/>
-      <joint joint="wing_right_3_bending" coef="0.00600302"/>
-      <joint joint="wing_right_3_torsion" coef="-0.00289397"/>
-      <joint joint="wing_right_4_bending" coef="-0.0233615"/>
-      <joint joint="wing_right_4_torsion" coef="-0.00338109"/>
-      <joint joint="wing_right_5_bending" coef="-0.0443461"/>
-      <joint joint="wing_right_5_torsion" coef="-0.00395839"/>
-      <joint joint="wing_right_6_bending" coef="-0.0541637"/>
-      <joint joint="wing_right_6_torsion" coef="-0.00455186"/>
-      <joint joint="wing_right_7_bending" coef="-0.0521107"/>
-      <joint joint="wing_right_7_torsion" coef="-0.00507771"/>
-      <joint joint="wing_right_8_bending" coef="-0.0401644"/>
-      <joint joint="wing_right_8_torsion" coef="-0.00479263"/>
-      <joint joint="wing_right_9_bending" coef="-0.0229364"/>
-      <joint joint="wing_right_9_torsion" coef="-0.00371982"/>
-      <joint joint="wing_right_10_bending" coef="-0.00702194"/>
-      <joint joint="gust_left_armature" coef="0.0391363"/>
-      <joint joint="gust_right_armature" coef="-0.0391363"/>
+    <fixed name="modal_damper_bending_2_asym" damping="3.00961" springlength="0">
+      <joint joint="susp_roll" coef="0.0424203"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.0458768"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.252969"/>
+      <joint joint="wing_left_1_bending" coef="-0.0752068"/>
+      <joint joint="wing_left_2_bending" coef="-0.0399658"/>
+      <joint joint="wing_left_2_torsion" coef="-0.0025463"/>
+      <joint joint="wing_left_3_bending" coef="-0.00601127"/>
+      <joint joint="wing_left_3_torsion" coef="-0.00288839"/>
+      <joint joint="wing_left_4_bending" coef="0.0233368"/>
+      <joint joint="wing_left_4_torsion" coef="-0.0033768"/>
+      <joint joint="wing_left_5_bending" coef="0.0443124"/>
+      <joint joint="wing_left_5_torsion" coef="-0.00395557"/>
+      <joint joint="wing_left_6_bending" coef="0.0541284"/>
+      <joint joint="wing_left_6_torsion" coef="-0.00455047"/>
+      <joint joint="wing_left_7_bending" coef="0.05208"/>
+      <joint joint="wing_left_7_torsion" coef="-0.00507747"/>
+      <joint joint="wing_left_8_bending" coef="0.0401423"/>
+      <joint joint="wing_left_8_torsion" coef="-0.00479315"/>
+      <joint joint="wing_left_9_bending" coef="0.0229245"/>
+      <joint joint="wing_left_9_torsion" coef="-0.00372057"/>
+      <joint joint="wing_left_10_bending" coef="0.00701844"/>
+      <joint joint="wing_right_1_bending" coef="-0.0752068"/>
+      <joint joint="wing_right_2_bending" coef="-0.0399658"/>
+      <joint joint="wing_right_2_torsion" coef="0.0025463"/>
+      <joint joint="wing_right_3_bending" coef="-0.00601127"/>
+      <joint joint="wing_right_3_torsion" coef="0.00288839"/>
+      <joint joint="wing_right_4_bending" coef="0.0233368"/>
+      <joint joint="wing_right_4_torsion" coef="0.0033768"/>
+      <joint joint="wing_right_5_bending" coef="0.0443124"/>
+      <joint joint="wing_right_5_torsion" coef="0.00395557"/>
+      <joint joint="wing_right_6_bending" coef="0.0541284"/>
+      <joint joint="wing_right_6_torsion" coef="0.00455047"/>
+      <joint joint="wing_right_7_bending" coef="0.05208"/>
+      <joint joint="wing_right_7_torsion" coef="0.00507747"/>
+      <joint joint="wing_right_8_bending" coef="0.0401423"/>
+      <joint joint="wing_right_8_torsion" coef="0.00479315"/>
+      <joint joint="wing_right_9_bending" coef="0.0229245"/>
+      <joint joint="wing_right_9_torsion" coef="0.00372057"/>
+      <joint joint="wing_right_10_bending" coef="0.00701844"/>
+      <joint joint="gust_left_armature" coef="-0.0391199"/>
+      <joint joint="gust_right_armature" coef="0.0391199"/>
     </fixed>
   </tendon>
 
@@ -611,6 +651,6 @@
   </sensor>
 
   <keyframe>
-    <key name="equilibrium" qpos="-2.15279e-06 0 8.89445e-12 0 8.25695e-06 0 4.45682e-05 0 3.85882e-05 -0.000183452 0 -0.000151216 -0.000597655 -1.37625e-05 -0.00409913 -8.22027e-06 -0.00713274 -1.77897e-05 -0.00606458 -1.92903e-05 -0.00500352 -2.09643e-05 -0.00396218 -2.28377e-05 -0.00295691 -2.49413e-05 -0.00203664 -9.55927e-05 -0.00123666 -0.000104977 -0.000568805 -0.000115632 -0.000155348 -1.08861e-12 0.00409913 -8.22027e-06 0.00713274 -1.77897e-05 0.00606458 -1.92903e-05 0.00500352 -2.09643e-05 0.00396218 -2.28377e-05 0.00295691 -2.49413e-05 0.00203664 -9.55927e-05 0.00123666 -0.000104977 0.000568805 -0.000115632 0.000155348 -1.08861e-12 -1.87669e-08 -2.40428e-08 -1.87669e-08 -2.40428e-08"/>
+    <key name="equilibrium" qpos="-1.69426e-06 0 1.01976e-11 0 1.20305e-05 0 4.45682e-05 0 3.85881e-05 -0.000183452 0 -0.000151216 -0.000597655 -1.37628e-05 -0.00409913 -8.22043e-06 -0.00713274 -1.77899e-05 -0.00606458 -1.92904e-05 -0.00500352 -2.09644e-05 -0.00396218 -2.28377e-05 -0.00295691 -2.49413e-05 -0.00203664 -9.55927e-05 -0.00123666 -0.000104977 -0.000568805 -0.000115632 -0.000155348 -1.07918e-12 0.00409913 -8.22043e-06 0.00713274 -1.77899e-05 0.00606458 -1.92904e-05 0.00500352 -2.09644e-05 0.00396218 -2.28377e-05 0.00295691 -2.49413e-05 0.00203664 -9.55927e-05 0.00123666 -0.000104977 0.000568805 -0.000115632 0.000155348 -1.07918e-12 -1.66069e-08 -2.70682e-08 -1.66069e-08 -2.70682e-08"/>
   </keyframe>
 </mujoco>

@@ -13,6 +13,6 @@
   <worldbody>
     <light pos="0 0 3.5" dir="0 0 -1" directional="true"/>
     <geom name="floor" size="0 0 0.05" type="plane" material="floor" contype="0" conaffinity="0"/>
-    <geom name="ceiling" type="box" size="0.6 0.4 0.01" pos="0 0 2.071" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0"/>
+    <geom name="ceiling" type="box" size="0.6 0.4 0.01" pos="0 0 1.951" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0"/>
   </worldbody>
 </mujoco>
