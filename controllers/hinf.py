@@ -3,7 +3,7 @@
 Generalised plants are assembled from matrices with the plant's states first and solved with
 slycot's SB10FD at a given gamma (``suboptimal``); the optimal gamma is found by bisection
 (``gamma_optimal``) and the central controller taken 5 % above it. The mixed-sensitivity designs
-include the washout s/(s+1) in the design plant; HinfLFT adds the washout and its roll-off to the
+include the washout (s/(s + 2 pi 3 Hz), controllers.weights) in the design plant; HinfLFT adds the washout and its roll-off to the
 synthesised controller (the thesis: "washout and roll-off were added to the design").
 
 With P(0) = 0 and a strictly proper loop, S = I at DC and at high frequency, so the mixed
@@ -17,10 +17,12 @@ import numpy as np
 
 from controllers import DesignError
 from rig.statespace import is_stable, lower_lft, output_filter, parts
-from controllers.lqg import measurement_noise_in_s2, wrap
-from controllers.weights import diagonal, ms_weights, rolloff as rolloff_tf, washout
+from controllers.lqg import wrap
+from controllers.weights import WASHOUT_CORNER_HZ, diagonal, ms_weights, rolloff as rolloff_tf, washout
 from rig.modal_model import CONTROL_INPUTS, DISTURBANCE_INPUTS, ModalModel
 from rig import lft
+from rig.accelerometers import G as GRAVITY_M_S2, IN_PER_M
+from rig.reference import noise_covariance_v2
 
 
 def _blocks(*mats):
@@ -110,19 +112,19 @@ def mixed_sensitivity_plant(P: control.StateSpace, W0, W2) -> control.StateSpace
 
 
 def mixed_sensitivity(model: ModalModel, W0=None, W2=None, name: str = "MS",
-                      gamma: float | None = None) -> tuple[control.StateSpace, float]:
+                      gamma: float | None = None, washout_hz: float = WASHOUT_CORNER_HZ) -> tuple[control.StateSpace, float]:
     """min || [S W0; W2 K S W0] ||_inf on the washed-out plant W_o P (control channels);
     returns (K_bar W_o, the gamma its central controller certifies)."""
     w = ms_weights()
     W0 = w["W0"] if W0 is None else W0
     W2 = w["W2"] if W2 is None else W2
     _check_proper(name, W0=W0, W2=W2)
-    P = output_filter(model.ss(CONTROL_INPUTS), diagonal(washout(), 4))
+    P = output_filter(model.ss(CONTROL_INPUTS), diagonal(washout(washout_hz), 4))
     W0s = W0 if isinstance(W0, control.StateSpace) and W0.ninputs == P.noutputs else diagonal(W0, P.noutputs)
     W2s = diagonal(W2, P.ninputs)
     G = mixed_sensitivity_plant(P, W0s, W2s)
     K_bar, g = _synthesise(name, G, P.noutputs, P.ninputs, gamma)
-    return wrap(K_bar, None), g
+    return wrap(K_bar, None, washout_hz), g
 
 
 def lft_plant(model: ModalModel, U: dict[str, float], *, rolloff_rad_s: float, disturbance_n: float,
@@ -161,7 +163,8 @@ def lft_plant(model: ModalModel, U: dict[str, float], *, rolloff_rad_s: float, d
 
 
 def hinf_lft(model: ModalModel, U: dict[str, float], *, rolloff_rad_s: float = 180.0, disturbance_n: float = 1.0,
-             performance: float = 1.0, effort=None, name: str = "HinfLFT", gamma: float | None = None) -> tuple[control.StateSpace, float]:
+             performance: float = 1.0, effort=None, name: str = "HinfLFT", gamma: float | None = None,
+             washout_hz: float = WASHOUT_CORNER_HZ) -> tuple[control.StateSpace, float]:
     """H-infinity on the modal LFT: || F_l(G, K) || < gamma with the delta channel unweighted.
 
     gamma <= 1 certifies (by small gain) stability for every complex delta-block of norm <= 1, so
@@ -173,6 +176,7 @@ def hinf_lft(model: ModalModel, U: dict[str, float], *, rolloff_rad_s: float = 1
     effort = ms_weights()["W2"] if effort is None else effort
     _check_proper(name, effort=effort)
     G = lft_plant(model, U, rolloff_rad_s=rolloff_rad_s, disturbance_n=disturbance_n,
-                  noise_in_s2=measurement_noise_in_s2(), performance=performance, effort=effort)
+                  noise_in_s2=noise_covariance_v2() * (GRAVITY_M_S2 * IN_PER_M) ** 2,  # V^2 -> (in/s^2)^2 at 1 V/g
+                  performance=performance, effort=effort)
     K_bar, g = _synthesise(name, G, 4, 2, gamma)
-    return wrap(K_bar, rolloff_rad_s), g
+    return wrap(K_bar, rolloff_rad_s, washout_hz), g

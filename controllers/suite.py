@@ -3,18 +3,20 @@
 =========  =====  ===========================================================================
 name       modes  design
 =========  =====  ===========================================================================
-LQG        2      LQG, Q = diag(25000, 25000, 10, 10), R = I (thesis), W = PROCESS_NOISE I
+LQG        2      LQG, Q = diag(25000, 25000, 10, 10), R = I, W = 1e-8 I, V (thesis)
 LQGF       2      LQG on P F, F = 40/(s+40), K = F K_bar
 MS         2      mixed sensitivity || [S W0; W2 K S W0] ||, thesis W0, W1 = I, W2
-LQ         4      LQG, Q = diag(25000 I4, 10 I4), R = 10 I (re-weighted for robustness: R = I
-                  destabilises the rig's second bending pair by spill-over; not published)
+LQ         4      LQG, Q = diag(25000 I4, 10 I4), R = I: the 2-mode weights on four modes (the
+                  thesis's re-weighting "for robustness" is not published, and none of its
+                  robustness criteria on its FE model tells R = I from 10 I apart)
 LQF        4      LQ on P F, F = 140/(s+140)
 InvSens    4      mixed sensitivity with W0 = S_LQ^-1 (the LQ loop's output sensitivity)
 HinfLFT    4      H-infinity on the modal LFT (measured U), F = 180/(s+180); performance weight
                   raised by bisection while the certified gamma stays <= 1
 =========  =====  ===========================================================================
 
-Every design includes the washout s/(s+1) on the measurements. ``Design.discrete()`` is the
+Every design includes the washout s/(s + 2 pi 3 Hz) on the measurements (the thesis text's corner,
+not its printed 1 rad/s: see controllers.weights.WASHOUT_CORNER_HZ). ``Design.discrete()`` is the
 ZOH discretisation at 500 Hz as a ``rig.runner.DiscreteController`` (forces in N out, turned into
 volts by the actuator lookup tables in the rig's loop).
 """
@@ -28,14 +30,14 @@ import numpy as np
 
 from controllers import DesignError, hinf, lqg
 from rig.statespace import c2d, closed_loop_A, is_stable, parts
-from controllers.weights import lqg_2mode_weights
+from controllers.weights import WASHOUT_CORNER_HZ, lqg_2mode_weights
 from rig import daq, lft
 from rig.modal_model import CONTROL_INPUTS, MODE_SETS, ModalModel
 
 NAMES = ("LQG", "LQGF", "MS", "LQ", "LQF", "InvSens", "HinfLFT")
 MODES = {"LQG": 2, "LQGF": 2, "MS": 2, "LQ": 4, "LQF": 4, "InvSens": 4, "HinfLFT": 4}
 LQ_Q = np.diag([25000.0] * 4 + [10.0] * 4)
-LQ_R = 10.0 * np.eye(2)
+LQ_R = np.eye(2)
 
 
 @dataclass
@@ -75,13 +77,13 @@ def _check_stable(d: Design) -> Design:
     return d
 
 
-def _hinf_lft_bisect(model4: ModalModel, iters: int = 12) -> tuple[control.StateSpace, float, float]:
+def _hinf_lft_bisect(model4: ModalModel, iters: int = 12, washout_hz: float = WASHOUT_CORNER_HZ) -> tuple[control.StateSpace, float, float]:
     U = lft.measured_U(model4.names)
     lo, hi, best = 0.0, None, None
     perf = 1e-3
     for _ in range(iters):
         try:
-            K, g = hinf.hinf_lft(model4, U, performance=perf)
+            K, g = hinf.hinf_lft(model4, U, performance=perf, washout_hz=washout_hz)
         except DesignError:
             K, g = None, np.inf
         if K is not None and g <= 1.0:
@@ -96,31 +98,40 @@ def _hinf_lft_bisect(model4: ModalModel, iters: int = 12) -> tuple[control.State
     return best
 
 
-def design(name: str, model: ModalModel) -> Design:
-    """One named design on ``model`` (a modal model with at least the modes it needs)."""
+def design(name: str, model: ModalModel, *, W: float | None = None, V: np.ndarray | None = None,
+           lq_R: np.ndarray | None = None, washout_hz: float | None = None) -> Design:
+    """One named design on ``model`` (a modal model with at least the modes it needs).
+
+    ``W``, ``V`` (the LQG estimator's weights), ``lq_R`` (the 4-mode LQ's control weight) and
+    ``washout_hz`` (the washout's corner) replace the design's values, for diagnostics
+    (``controllers.fidelity``); None keeps them.
+    """
     if name not in NAMES:
         raise DesignError(f"unknown controller {name!r}: expected one of {', '.join(NAMES)}")
     r = MODES[name]
     m = model.select(MODE_SETS[r])
     w = lqg_2mode_weights()
+    wo = WASHOUT_CORNER_HZ if washout_hz is None else washout_hz
+    est = {"W": lqg.PROCESS_NOISE if W is None else W, "V": V, "washout_hz": wo}
+    lq_R = LQ_R if lq_R is None else lq_R
     if name == "LQG":
-        d = Design(name, r, lqg.lqg(m, w["Q"], w["R"], name=name), m)
+        d = Design(name, r, lqg.lqg(m, w["Q"], w["R"], name=name, **est), m)
     elif name == "LQGF":
-        d = Design(name, r, lqg.lqg(m, w["Q"], w["R"], rolloff_rad_s=40.0, name=name), m)
+        d = Design(name, r, lqg.lqg(m, w["Q"], w["R"], rolloff_rad_s=40.0, name=name, **est), m)
     elif name == "MS":
-        K, g = hinf.mixed_sensitivity(m, name=name)
+        K, g = hinf.mixed_sensitivity(m, name=name, washout_hz=wo)
         d = Design(name, r, K, m, gamma=g)
     elif name == "LQ":
-        d = Design(name, r, lqg.lqg(m, LQ_Q, LQ_R, name=name), m)
+        d = Design(name, r, lqg.lqg(m, LQ_Q, lq_R, name=name, **est), m)
     elif name == "LQF":
-        d = Design(name, r, lqg.lqg(m, LQ_Q, LQ_R, rolloff_rad_s=140.0, name=name), m)
+        d = Design(name, r, lqg.lqg(m, LQ_Q, lq_R, rolloff_rad_s=140.0, name=name, **est), m)
     elif name == "InvSens":
-        K_lq = lqg.lqg(m, LQ_Q, LQ_R, name="LQ")
+        K_lq = lqg.lqg(m, LQ_Q, lq_R, name="LQ", **est)
         W0 = control.minreal(lq_sensitivity_inverse(m, K_lq), verbose=False)
-        K, g = hinf.mixed_sensitivity(m, W0=W0, name=name)
+        K, g = hinf.mixed_sensitivity(m, W0=W0, name=name, washout_hz=wo)
         d = Design(name, r, K, m, gamma=g, notes=f"W0 = S_LQ^-1 ({W0.nstates} states)")
     else:
-        K, g, perf = _hinf_lft_bisect(m)
+        K, g, perf = _hinf_lft_bisect(m, washout_hz=wo)
         d = Design(name, r, K, m, gamma=g, notes=f"performance weight {perf:.3g} (1/(in/s^2))")
     return _check_stable(d)
 

@@ -12,9 +12,28 @@ def _tf(entry: dict) -> control.TransferFunction:
     return control.tf(entry["num"], entry["den"])
 
 
-def washout() -> control.TransferFunction:
-    """s / (s + 1) on every measurement: blocks the accelerometers' offset and drift."""
+# The washout's corner. Status: reinterpreted (Callahan 2019, section 7). The thesis prints
+# G(s) = s / (s + 1), a corner at 1 rad/s (0.16 Hz), and says what the filter is for: the
+# rigid-body modes lie "at around 1 Hz or below, so having a cutoff frequency at around 3 Hz will
+# provide some separation". The printed filter passes 1 Hz at 0.99 of its gain and separates
+# nothing; the text's corner attenuates the suspension modes (0.32 at 1 Hz, 0.13 at 0.4 Hz) and
+# the designs, which include the washout in their design plant, account for its phase at the
+# modes. The text states both the purpose and the value, so the designs follow the text. The
+# printed filter stays in rig/data/reference.json (``printed_washout``).
+WASHOUT_CORNER_HZ = 3.0
+
+
+def printed_washout() -> control.TransferFunction:
+    """The thesis's printed washout, s / (s + 1) (1 rad/s)."""
     return _tf(reference()["controllers"]["washout"])
+
+
+def washout(corner_hz: float = WASHOUT_CORNER_HZ) -> control.TransferFunction:
+    """s / (s + w_c) on every measurement, w_c = 2 pi corner_hz: blocks the accelerometers' offset
+    and drift and keeps the controllers off the suspension modes (see WASHOUT_CORNER_HZ)."""
+    if not corner_hz > 0:
+        raise ValueError(f"washout corner {corner_hz!r} Hz must be positive")
+    return control.tf([1.0, 0.0], [1.0, 2 * np.pi * corner_hz])
 
 
 def rolloff(corner_rad_s: float) -> control.TransferFunction:

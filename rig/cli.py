@@ -14,6 +14,7 @@ COMMANDS = {
     "bench": ("experiments.bench", "benchmark: bare stepping vs open- and closed-loop experiments"),
     "identify": ("experiments.identify", "modal identification from chirp tests on the rig, scored against the survey"),
     "design": ("experiments.design", "the thesis's controller suite on a modal model, discretised at 500 Hz for the rig"),
+    "fidelity": ("experiments.fidelity", "closed-loop fidelity: why each loop goes unstable on the rig, one suspected cause removed at a time"),
     "robustness": ("experiments.robustness", "robustness of the controllers: multiplicative, modal-delta sweep, mu, disk margins"),
     "campaign": ("experiments.campaign", "the closed-loop disturbance campaign: configurations x signals x loops, band H-inf norms"),
     "bench-campaign": ("experiments.bench_campaign", "benchmark: the campaign on 1 worker vs several, Monte Carlo throughput"),

@@ -25,11 +25,13 @@ import numpy as np
 
 from rig.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
 from rig import lft
+from rig.actuators import NOMINAL as NOMINAL_ACTUATOR
 from rig.daq import COMPUTE_DELAY_S
 from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
 
 MULTIPLICATIVE_LEVEL = 0.2
 DELTA_CAP = 5.0  # sweeps stop at 500 % of a unit delta
+AMPLIFIER_BANDWIDTH_HZ = NOMINAL_ACTUATOR["bandwidth_hz"]  # the Copley 412CE current loop (rig.actuators)
 OMEGA = 2 * np.pi * np.logspace(np.log10(0.5), np.log10(60.0), 700)  # rad/s
 
 
@@ -198,12 +200,25 @@ def held_input_split(sys, dt: float, tau: float) -> tuple[np.ndarray, np.ndarray
     return Phi2 @ E1[:n, :n], Phi2 @ E1[:n, n:], G2
 
 
+def amplifier_blend(bandwidth_hz: float, dt: float) -> float:
+    """g: the share of the previous sample's current command in a sample's mean coil force.
+
+    The Copley's first-order current loop, as ``rig.actuators.DriveChain`` models it: the force
+    over a sample is the mean of the current's exponential approach, (1 - g) i_ref[k] + g i[k-1],
+    g = (1 - exp(-w dt)) / (w dt); at 800 Hz and 2 ms the current settles within the sample
+    (exp(-w dt) ~ 4e-5, neglected), so i[k-1] is i_ref[k-1].
+    """
+    wdt = 2 * np.pi * bandwidth_hz * dt
+    return float(-np.expm1(-wdt) / wdt)
+
+
 def rig_loop_A(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S,
-               sensor_bandwidth_hz: float | None = None) -> np.ndarray:
+               sensor_bandwidth_hz: float | None = None,
+               amplifier_bandwidth_hz: float | None = AMPLIFIER_BANDWIDTH_HZ) -> np.ndarray:
     """State matrix of the rig's sampled loop: the plant held between output updates, the
-    ADXL203 output filter, the discrete controller and ``delay_s`` of computational delay
-    (whole samples and a fraction: each output reaches the amplifiers ``delay_s`` after the
-    inputs it was computed from were sampled).
+    ADXL203 output filter, the discrete controller, ``delay_s`` of computational delay (whole
+    samples and a fraction: each output reaches the amplifiers ``delay_s`` after the inputs it
+    was computed from were sampled) and the amplifiers' current loop (``None``: left out).
 
     ``controller`` is a ``rig.runner.DiscreteController``. Spectral radius < 1: stable.
     """
@@ -214,47 +229,59 @@ def rig_loop_A(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S,
         raise ValueError(f"computational delay {delay_s!r} s: must be a finite, non-negative time")
     n_whole = int(np.floor(delay_s / dt + 1e-9))
     tau = max(0.0, delay_s - n_whole * dt)
+    g = 0.0 if amplifier_bandwidth_hz is None else amplifier_blend(amplifier_bandwidth_hz, dt)
     P = plant.ss(CONTROL_INPUTS)
     Ad, G_old, G_new = held_input_split(P, dt, tau)
     _, _, C, D = parts(P)
     a = np.exp(-2 * np.pi * (BANDWIDTH_HZ if sensor_bandwidth_hz is None else sensor_bandwidth_hz) * dt)
     Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
     nx, nk, ny, nu = Ad.shape[0], Ak.shape[0], C.shape[0], G_new.shape[1]
-    nq = n_whole + 1  # commands c[k-n-1] .. c[k-1] kept: the one still applied and those queued
-    # state [x; s_prev; xk; q_0..q_n], q_0 = c[k-n-1], the command held at the sample's start
-    n = nx + ny + nk + nu * nq
-    M = np.zeros((n, n))
+    oldest = n_whole + 1 + (g > 0)  # commands c[k-oldest] .. c[k-1] are kept
+    n = nx + ny + nk + nu * oldest
     ix, isx, ik = slice(0, nx), slice(nx, nx + ny), slice(nx + ny, nx + ny + nk)
-    iq = [slice(nx + ny + nk + nu * i, nx + ny + nk + nu * (i + 1)) for i in range(nq)]
-    # s[k] = a s_prev + (1 - a)(C x + D u), u the command held as the sample is taken (q_0)
+    iq = {j: slice(nx + ny + nk + nu * (oldest - j), nx + ny + nk + nu * (oldest - j + 1)) for j in range(1, oldest + 1)}
+    # s[k] = a s_prev + (1 - a)(C x + D f), f the force held as the sample is taken
     s_row = np.zeros((ny, n))
-    s_row[:, ix], s_row[:, isx], s_row[:, iq[0]] = (1 - a) * C, a * np.eye(ny), (1 - a) * D
-    c_row = Dk @ s_row  # c[k] = Ck xk + Dk s[k]
+    c_row = np.zeros((nu, n))
+
+    def command(j: int) -> np.ndarray:
+        """c[k-j] as rows over the loop state (c[k] itself: c_row, complete once s_row is)."""
+        if j == 0:
+            return c_row
+        out = np.zeros((nu, n))
+        out[:, iq[j]] = np.eye(nu)
+        return out
+
+    def force(j: int) -> np.ndarray:
+        """The mean coil force of the command c[k-j]'s sample: (1 - g) c[k-j] + g c[k-j-1]."""
+        return (1 - g) * command(j) + (g * command(j + 1) if g > 0 else 0.0)
+
+    f_old = force(n_whole + 1)  # held over [0, tau) of the sample; queue entries only
+    s_row[:, ix], s_row[:, isx] = (1 - a) * C, a * np.eye(ny)
+    s_row += (1 - a) * D @ f_old
+    c_row[:] = Dk @ s_row  # c[k] = Ck xk + Dk s[k]
     c_row[:, ik] += Ck
-    M[ix, ix] = Ad
-    M[ix, iq[0]] = G_old
-    if n_whole:
-        M[ix, iq[1]] += G_new  # c[k-n] is written tau into sample k
-    else:
-        M[ix] += G_new @ c_row
+    M = np.zeros((n, n))
+    M[ix] = G_old @ f_old + G_new @ force(n_whole)
+    M[ix, ix] += Ad
     M[isx] = s_row
     M[ik] = Bk @ s_row
     M[ik, ik] += Ak
-    for i in range(nq - 1):
-        M[iq[i], iq[i + 1]] = np.eye(nu)
-    M[iq[-1]] = c_row
+    for j in range(2, oldest + 1):
+        M[iq[j]] = command(j - 1)
+    M[iq[1]] = c_row
     return M
 
 
-def rig_loop_stable(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S) -> tuple[bool, float]:
-    """(stable, spectral radius) of the rig's sampled loop."""
-    rho, _ = rig_loop_worst(plant, controller, delay_s)
+def rig_loop_stable(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, **loop) -> tuple[bool, float]:
+    """(stable, spectral radius) of the rig's sampled loop (``loop``: rig_loop_A's other options)."""
+    rho, _ = rig_loop_worst(plant, controller, delay_s, **loop)
     return rho < 1.0, rho
 
 
-def rig_loop_worst(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S) -> tuple[float, float]:
+def rig_loop_worst(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, **loop) -> tuple[float, float]:
     """(spectral radius, frequency in Hz of that eigenvalue) of the rig's sampled loop."""
-    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_s))
+    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_s, **loop))
     i = int(np.argmax(np.abs(z)))
     return float(np.abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * controller.dt))
 

@@ -7,7 +7,7 @@ import pytest
 from scipy.signal import butter, filtfilt
 
 from controllers import DesignError, hinf, lqg, suite
-from rig.statespace import freqresp, is_stable
+from rig.statespace import freqresp, is_stable, parts
 from rig import lft, modal, modal_model as mm, robustness
 from rig.reference import MODE_NAMES, fe_frequencies_hz
 
@@ -98,11 +98,17 @@ def test_every_design_stabilises_its_design_model(fe_designs):
         assert d.K.ninputs == 4 and d.K.noutputs == 2
 
 
-def test_lqg_raises_the_first_bending_damping(fe_designs):
+def test_lqg_raises_the_first_bending_damping(fe_designs, models):
+    # The thesis: the regulator "theoretically" raises the least-damped pole's damping about 4x;
+    # with its estimator weights (W = 1e-8, V as printed) the estimator stays slow, so the LQG
+    # loop's least damping rises less.
     from rig.statespace import min_damping
 
-    A = fe_designs["LQG"].closed_loop_A()
-    assert min_damping(A, 2.0) > 2 * 0.12  # the thesis aimed at about 4x on its own model
+    w = suite.lqg_2mode_weights()
+    Pd, Kc = lqg.regulator(models["fe-thesis"].select(mm.MODE_SETS[2]), w["Q"], w["R"])
+    A, B, _, _ = parts(Pd)
+    assert min_damping(A - B @ Kc, 2.0) > 3 * 0.12
+    assert min_damping(fe_designs["LQG"].closed_loop_A(), 2.0) > 0.125
 
 
 def test_hinf_gammas(fe_designs):
@@ -110,15 +116,22 @@ def test_hinf_gammas(fe_designs):
     assert fe_designs["HinfLFT"].gamma <= 1.0  # certifies the modal LFT at |delta| <= 1
 
 
-def test_discrete_controller_matches_continuous_below_50_hz(fe_designs):
-    f = np.linspace(0.5, 50, 200)
+def test_discrete_controller_is_the_zoh_equivalent(fe_designs):
+    from scipy.signal import cont2discrete
+
+    f = np.linspace(0.5, 25, 100)
     w = 2 * np.pi * f
     for name, d in fe_designs.items():
         dc = d.discrete()
+        # Exact: scipy's zero-order-hold map of the same realisation.
+        Ad, Bd, Cd, Dd, _ = cont2discrete(tuple(np.asarray(x) for x in parts(d.K)), dc.dt, method="zoh")
+        for ours, ref in zip((dc.A, dc.B, dc.C, dc.D), (Ad, Bd, Cd, Dd)):
+            np.testing.assert_allclose(ours, ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max(), err_msg=name)
+        # And what it means: below 25 Hz (w T < 0.32) the held controller is the continuous one
+        # behind half a sample of delay, to 1 % (the error grows as (w T)^2).
         z = np.exp(1j * w * dc.dt)
         Hd = np.array([dc.C @ np.linalg.solve(zz * np.eye(dc.n_states) - dc.A, dc.B) + dc.D for zz in z])
         Hc = freqresp(d.K, w)
-        # A zero-order hold is the continuous response behind half a sample of delay.
         err = np.abs(Hd * np.exp(1j * w * dc.dt / 2)[:, None, None] - Hc).max() / np.abs(Hc).max()
         assert err < 0.01, (name, err)
 
@@ -192,6 +205,48 @@ def test_rig_loop_of_a_zero_controller_is_the_open_loop(models):
     assert rho < 1.0
     destabilising = DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), 5.0 * np.ones((2, 4)), 0.002)
     assert not robustness.rig_loop_stable(models["full"], destabilising)[0]
+
+
+@pytest.mark.parametrize("delay_steps, amplifier", [(1, True), (0, True), (8, False), (11, True)])
+def test_rig_loop_model_is_the_loop_stepped_by_hand(models, fe_designs, delay_steps, amplifier):
+    # The sampled-loop matrix against the loop written out as the rig runs it: the plant
+    # integrated over eight substeps per sample, each output written delay_steps substeps after
+    # its inputs were sampled, the amplifier's interval-mean force (1 - g) c[k] + g c[k-1], the
+    # ADXL203 filter on the sampled acceleration.
+    import scipy.linalg
+    from rig.accelerometers import BANDWIDTH_HZ
+
+    plant = models["full"].select(list(models["full"].names[:14]))
+    dc = fe_designs["LQG"].discrete()
+    dt, S = dc.dt, 8
+    h = dt / S
+    A, B, C, D = (np.asarray(x) for x in parts(plant.ss(mm.CONTROL_INPUTS)))
+    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((2, A.shape[0] + 2))]]) * h)
+    Ph, Gh = E[:A.shape[0], :A.shape[0]], E[:A.shape[0], A.shape[0]:]
+    a = np.exp(-2 * np.pi * BANDWIDTH_HZ * dt)
+    g = robustness.amplifier_blend(robustness.AMPLIFIER_BANDWIDTH_HZ, dt) if amplifier else 0.0
+    rng = np.random.default_rng(1)
+    x, s, xk = rng.standard_normal(A.shape[0]), np.zeros(4), np.zeros(dc.A.shape[0])
+    cmds = [np.zeros(2)] * 4
+    force = lambda j: (1 - g) * cmds[j] + g * cmds[j - 1]  # noqa: E731  (j: index into cmds)
+    held = np.zeros(2)
+    steps = []
+    for k in range(60):
+        s = a * s + (1 - a) * (C @ x + D @ held)
+        c = dc.C @ xk + dc.D @ s
+        xk = dc.A @ xk + dc.B @ s
+        cmds.append(c)
+        for i in range(S):
+            j = k * S + i - delay_steps  # the substep's output was written at substep j
+            held = force(len(cmds) - 1 - (k - j // S)) if j >= 0 else np.zeros(2)
+            x = Ph @ x + Gh @ held
+        steps.append(x.copy())
+    M = robustness.rig_loop_A(plant, dc, delay_s=delay_steps * h, amplifier_bandwidth_hz=robustness.AMPLIFIER_BANDWIDTH_HZ if amplifier else None)
+    z = np.zeros(M.shape[0])
+    z[:A.shape[0]] = np.random.default_rng(1).standard_normal(A.shape[0])  # the same start
+    for k in range(60):
+        z = M @ z
+        np.testing.assert_allclose(z[:A.shape[0]], steps[k], rtol=1e-7, atol=1e-9 * np.abs(steps[0]).max(), err_msg=f"sample {k}")
 
 
 def test_design_cli(tmp_path, capsys):
