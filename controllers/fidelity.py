@@ -210,3 +210,61 @@ def report(results: list[LoopResult]) -> str:
     if not found:
         lines.append("| (none) | | | " + " | " * len(diag) + " |")
     return "\n".join(lines) + "\n"
+
+
+def nearest_mode(plant: ModalModel, frequency_hz: float) -> str:
+    """The plant's mode nearest a frequency, named as the report names it."""
+    i = int(np.argmin(np.abs(np.asarray(plant.frequencies_hz) - frequency_hz)))
+    f = float(plant.frequencies_hz[i])
+    name = plant.names[i]
+    if f < RIGID_BODY_LIMIT_HZ:
+        kind = "suspension mode"
+    elif name in MODE_NAMES:
+        kind = name
+    else:
+        kind = "out-of-table mode"
+    return f"{kind} ({f:.1f} Hz)"
+
+
+def explain(design: suite.Design, plant: ModalModel) -> dict:
+    """The sampled loop of one design on one plant: radius, frequency, mode, and the variants that stabilise it."""
+    rows = {v: _worst(LOOP_VARIANTS[v][0](plant), design, LOOP_VARIANTS[v][1]) for v in LOOP_VARIANTS}
+    rho, f = rows[LOOP]
+    fixes = [v for v, (r, _) in rows.items() if v != LOOP and r < 1.0]
+    if rho < 1.0:
+        cause = f"sampled loop stable (spectral radius {rho:.4f}): the interlock stopped a stable loop"
+    else:
+        cause = (f"sampled loop unstable (spectral radius {rho:.4f}) in the {nearest_mode(plant, f)}; "
+                 f"stable with: {', '.join(fixes) if fixes else 'none of the loop and plant variants'}")
+    return {"spectral_radius": rho, "frequency_hz": f, "cause": cause}
+
+
+def explain_aborted(designs: dict[str, suite.Design], summaries, params: Parameters,
+                    configs: dict[int, configurations.Configuration]) -> dict[tuple[int, str], dict]:
+    """``explain`` for every (configuration, loop) of the campaign with a run that did not complete."""
+    pairs = sorted({(s["spec"]["configuration"]["id"], s["spec"]["loop"]) for s in summaries
+                    if s["status"] != "ok" and s["spec"]["loop"] in designs})
+    plants = rig_plants(params, configs, sorted({c for c, _ in pairs}))
+    return {(c, loop): explain(designs[loop], plants[c]) for c, loop in pairs}
+
+
+# What the thesis ran on the article (Callahan 2019): the 2-mode designs in every configuration,
+# the 4-mode designs on the nominal one only.
+THESIS_RUNS = {"LQG": "all", "LQGF": "all", "MS": "all", "LQ": (0,), "LQF": (0,), "InvSens": (0,)}
+
+
+def predictions_note(loops, configs) -> str:
+    """A sentence for the report on the loops x configurations the thesis never ran on the article."""
+    pred = []
+    for loop in loops:
+        ran = THESIS_RUNS.get(loop)
+        if loop == "OL" or ran == "all":
+            continue
+        where = [c for c in configs if ran is None or c not in ran]
+        if where:
+            pred.append(f"{loop} (configuration{'s' if len(where) > 1 else ''} {', '.join(map(str, where))})")
+    if not pred:
+        return ""
+    return ("**Predictions, not reproductions.** The thesis ran the 2-mode LQG, LQGF and MS in every configuration and "
+            "the 4-mode LQ, LQF and InvSens on the nominal one; HinfLFT it did not run on the article. These loops have "
+            "no hardware counterpart: " + "; ".join(pred) + ".")

@@ -240,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
         settings = campaign.Settings(duration_s=duration, seed=args.seed, hardware_seed=args.hardware_seed)
         prm, configs = load_inputs(args)
         executor = check_executor(args)
-        loops, failed, _ = prepare_loops(args)
+        loops, failed, designs = prepare_loops(args)
         tasks_ = make_tasks([configs[c] for c in args.configs], args.signals, loops, settings, prm)
         campaign.claim_folder(args.out, manifest("campaign", loops, settings, prm, args, failed, configs=args.configs, signals=args.signals,
                                                  configurations={str(c): campaign.configuration_dict(configs[c]) for c in args.configs}),
@@ -262,9 +262,13 @@ def main(argv: list[str] | None = None) -> int:
     write_csv(args.out / "hinf_norms.csv", HEADER, campaign_report.norm_rows(summaries))
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} worker process(es)"
     loop_names = [n for n, _ in loops]
+    from controllers.fidelity import explain_aborted, predictions_note
+
     campaign_report.write_report(args.out, summaries, loop_names, args.configs, args.signals, settings,
                                  counts=counts, executor=where, model_source=args.model_source,
-                                 failed_designs=failed, plots=args.plots == "on")
+                                 failed_designs=failed, plots=args.plots == "on",
+                                 causes=explain_aborted(designs, summaries, prm, configs),
+                                 predictions=predictions_note(loop_names, args.configs))
     if len(loop_names) > 1:
         print("Mean change of the band norms against the open loop (dB; negative = less disturbance gain):\n")
         print(campaign_report.improvement_table(summaries, loop_names, args.configs, args.signals))

@@ -188,7 +188,11 @@ def plot_change_maps(path: Path, summaries, loops, configs, sig: str) -> Path | 
 
 
 def write_report(out: Path, summaries, loops, configs, signals, settings, *, counts: dict, executor: str,
-                 model_source: str, failed_designs: list[str], plots: bool = True) -> None:
+                 model_source: str, failed_designs: list[str], plots: bool = True,
+                 causes: dict[tuple[int, str], dict] | None = None, predictions: str = "") -> None:
+    """``causes``: (config, loop) -> {spectral_radius, frequency_hz, cause} for the runs that did not
+    complete (controllers.fidelity.explain_aborted); ``predictions``: a note on the loops the thesis
+    did not run on the article, put above the tables."""
     out = Path(out)
     tables = tables_markdown(summaries, loops, configs, signals)
     atomic_write_text(out / "hinf_tables.md", "# Band-limited H-infinity norms\n\n" + tables)
@@ -199,8 +203,14 @@ def write_report(out: Path, summaries, loops, configs, signals, settings, *, cou
                 p = fn(out / f"{kind}_{sig}.png", summaries, loops, configs, sig)
                 if p is not None:
                     figs.append(f"![{kind} {sig}]({p.name})")
-    aborted = [(s["spec"]["configuration"]["id"], s["spec"]["loop"], s["spec"]["signal"], s["status"]) for s in summaries
-               if not s["status"] == "ok"]
+    causes = causes or {}
+
+    def why(c: int, loop: str) -> tuple[str, str]:
+        e = causes.get((c, loop))
+        return ("", "") if e is None else (f"{e['frequency_hz']:.1f}", e["cause"])
+
+    aborted = [(s["spec"]["configuration"]["id"], s["spec"]["loop"], s["spec"]["signal"], s["status"],
+                *why(s["spec"]["configuration"]["id"], s["spec"]["loop"])) for s in summaries if not s["status"] == "ok"]
     sim = sum(s.get("simulated_s", 0.0) for s in summaries)
     wall = sum(s.get("wall_s", 0.0) for s in summaries)
     lines = [
@@ -216,6 +226,7 @@ def write_report(out: Path, summaries, loops, configs, signals, settings, *, cou
         f"Executor: {executor}; this invocation ran {counts['ran']} run(s) in {counts['wall_s']:.1f} s wall and reused {counts['reused']}; "
         f"all runs together: {sim:.0f} s simulated in {wall:.0f} s of worker time ({sim / max(wall, 1e-9):.2f}x real time per worker).",
         "",
+        *([predictions, ""] if predictions else []),
         "## Change of the band norms against the open loop (mean over configurations, dB; negative = less disturbance gain)",
         "",
         improvement_table(summaries, loops, configs, signals),
@@ -227,7 +238,10 @@ def write_report(out: Path, summaries, loops, configs, signals, settings, *, cou
     if figs:
         lines += ["## Figures", ""] + figs + [""]
     if aborted:
-        lines += ["## Runs that did not complete", "", markdown(["config", "loop", "signal", "status"], aborted), ""]
+        lines += ["## Runs that did not complete", "",
+                  "The unstable frequency and the cause come from the rig's sampled loop on the configuration's full linear "
+                  "model, with one suspected cause removed at a time (`ironbird fidelity`, docs/closed_loop_fidelity.md).", "",
+                  markdown(["config", "loop", "signal", "status", "unstable frequency (Hz)", "cause"], aborted), ""]
     if failed_designs:
         lines += ["## Designs that failed (left out)", ""] + [f"- {f}" for f in failed_designs] + [""]
     atomic_write_text(out / "report.md", "\n".join(lines))
