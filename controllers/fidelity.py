@@ -162,6 +162,31 @@ def former_choices(keep=("estimator", "lq_R", "washout_hz")) -> dict:
     return out
 
 
+FOURFOLD = "W for a 4x LQG loop"
+
+
+def fourfold_W(params: Parameters, configs) -> float:
+    """The estimator weight W at which the 2-mode LQG loop on its design model (fe-thesis, nominal)
+    has four times the open loop's least damping: the thesis's stated aim read as the whole
+    loop's, against its printed W = 1e-8, which reaches it for the regulator alone."""
+    from scipy.optimize import brentq
+
+    from controllers import lqg
+    from controllers.weights import lqg_2mode_weights
+    from rig.modal_model import MODE_SETS
+    from rig.statespace import min_damping
+
+    model = modal_model.fe_thesis_model(build_article(params, configurations.get(configs, 0))).select(MODE_SETS[2])
+    w, P = lqg_2mode_weights(), model.ss(CONTROL_INPUTS)
+    target = 4 * float(np.min(model.damping_ratios))
+
+    def excess(log_w: float) -> float:
+        K = lqg.lqg(model, w["Q"], w["R"], W=10 ** log_w)
+        return min_damping(closed_loop_A(P, K), RIGID_BODY_LIMIT_HZ) - target
+
+    return float(10 ** brentq(excess, -8.0, -5.0, xtol=1e-4))
+
+
 def study(params: Parameters, configs, config_ids=range(7)) -> list[LoopResult]:
     """The root-cause study: the former rig, each fix alone, and the rig today under every variant."""
     former_params = params.replace(FORMER_SUSPENSION)
@@ -173,13 +198,14 @@ def study(params: Parameters, configs, config_ids=range(7)) -> list[LoopResult]:
     out += loop_variants(fe_designs(params, configs), plants[True])
     for label, choice in RESTORED:
         out += evaluate(fe_designs(params, configs, **former_choices((choice,))), plants[True], label)
+    out += evaluate(fe_designs(params, configs, W=fourfold_W(params, configs)), plants[True], FOURFOLD)
     return out
 
 
 def _cell(r: LoopResult | None) -> str:
     if r is None:
         return ""
-    return f"{r.spectral_radius:.4f} at {r.frequency_hz:.1f} Hz" + ("" if r.stable else " **unstable**")
+    return "stable" if r.stable else f"**{r.spectral_radius:.4f}** at {r.frequency_hz:.1f} Hz"
 
 
 def report(results: list[LoopResult]) -> str:
@@ -187,7 +213,8 @@ def report(results: list[LoopResult]) -> str:
     at = {(r.controller, r.config, r.variant): r for r in results}
     keys = sorted({(r.controller, r.config) for r in results}, key=lambda k: (suite.NAMES.index(k[0]), k[1]))
     lines = ["## The former rig's unstable loops, and each fix alone", "",
-             "Spectral radius of the sampled loop (>= 1 unstable) and the frequency of its least stable eigenvalue. "
+             "Each cell: `stable`, or the sampled loop's spectral radius (>= 1: unstable) and the frequency of its least "
+             "stable eigenvalue. "
              "Former rig: legs 0.20 m, feet not damped sideways, outputs one sample late, estimator W = 1e-2 against V "
              "in (in/s^2)^2, LQ with R = 10 I, the printed washout s/(s+1). Each fix column changes one of these; "
              "the rig today has them all.", "",
@@ -198,7 +225,7 @@ def report(results: list[LoopResult]) -> str:
         if f is not None and not f.stable:
             lines.append(f"| {c} | {k} | {_cell(f)} | " + " | ".join(_cell(at.get((c, k, x[0]))) for x in FIXES)
                          + f" | {_cell(at.get((c, k, LOOP)))} |")
-    diag = [v for v in LOOP_VARIANTS if v != LOOP] + [r[0] for r in RESTORED]
+    diag = [v for v in LOOP_VARIANTS if v != LOOP] + [r[0] for r in RESTORED] + [FOURFOLD]
     lines += ["", "## The rig today: unstable loops, one suspected cause removed at a time", "",
               "| controller | config | rig | " + " | ".join(diag) + " | stabilised by |",
               "|---|---|---|" + "---|" * (len(diag) + 1)]
@@ -232,7 +259,7 @@ def explain(design: suite.Design, plant: ModalModel) -> dict:
     rho, f = rows[LOOP]
     fixes = [v for v, (r, _) in rows.items() if v != LOOP and r < 1.0]
     if rho < 1.0:
-        cause = f"sampled loop stable (spectral radius {rho:.4f}): the interlock stopped a stable loop"
+        cause = f"sampled loop stable (spectral radius {rho:.6f}): the interlock stopped a stable loop"
     else:
         cause = (f"sampled loop unstable (spectral radius {rho:.4f}) in the {nearest_mode(plant, f)}; "
                  f"stable with: {', '.join(fixes) if fixes else 'none of the loop and plant variants'}")

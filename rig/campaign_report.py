@@ -207,7 +207,9 @@ def write_report(out: Path, summaries, loops, configs, signals, settings, *, cou
 
     def why(c: int, loop: str) -> tuple[str, str]:
         e = causes.get((c, loop))
-        return ("", "") if e is None else (f"{e['frequency_hz']:.1f}", e["cause"])
+        if e is None:
+            return "", ""
+        return (f"{e['frequency_hz']:.1f}" if e["spectral_radius"] >= 1 else "", e["cause"])
 
     aborted = [(s["spec"]["configuration"]["id"], s["spec"]["loop"], s["spec"]["signal"], s["status"],
                 *why(s["spec"]["configuration"]["id"], s["spec"]["loop"])) for s in summaries if not s["status"] == "ok"]

@@ -46,13 +46,27 @@ def sensitivities(P_jw: np.ndarray, K_jw: np.ndarray) -> tuple[np.ndarray, np.nd
     return S, I - S
 
 
+def _complementary_sensitivity(P: control.StateSpace, K: control.StateSpace) -> control.StateSpace:
+    """T = I - S, S = (I - P K)^-1 (u = K y), as a state space."""
+    I = control.ss([], [], [], np.eye(P.noutputs))
+    return I - control.feedback(I, -P * K)
+
+
 def multiplicative(P: control.StateSpace, K: control.StateSpace, omega=OMEGA, level: float = MULTIPLICATIVE_LEVEL) -> tuple[float, float]:
-    """(rs %, rp %) of the 20 % multiplicative uncertainty admitted."""
+    """(rs %, rp %) of the 20 % multiplicative uncertainty admitted.
+
+    The suprema of ||T|| and ||P|| are exact (``control.linfnorm``: a 2 % mode's peak falls
+    between the points of any practical grid); robust performance is checked on ``omega`` plus
+    the two peak frequencies.
+    """
+    t_peak, t_w = control.linfnorm(_complementary_sensitivity(P, K))
+    p_peak, p_w = control.linfnorm(P)
+    omega = np.union1d(omega, [w for w in (t_w, p_w) if np.isfinite(w) and w > 0])
     Pj, Kj = freqresp(P, omega), freqresp(K, omega)
     S, T = sensitivities(Pj, Kj)
-    sT, sP = _sigma_max(T), _sigma_max(Pj)
-    rs = 100.0 / (level * np.max(sT))
-    w1S = _sigma_max(S) / np.max(sP)
+    sT = _sigma_max(T)
+    rs = 100.0 / (level * float(t_peak))
+    w1S = _sigma_max(S) / float(p_peak)
     rp = 0.0 if np.any(w1S >= 1) else 100.0 * float(np.min((1 - w1S) / (level * sT)))
     return float(rs), float(rp)
 
@@ -178,7 +192,7 @@ def disk_margins(P: control.StateSpace, K: control.StateSpace, omega=OMEGA) -> d
     for where, L in (("input", -K * P), ("output", -P * K)):
         dm, dgm, dpm = control.disk_margins(L, omega)
         out[f"dm_{where}"] = float(dm)
-        out[f"dgm_{where}_db"] = float(20 * np.log10(dgm)) if np.isfinite(dgm) and dgm > 0 else float("inf")
+        out[f"dgm_{where}_db"] = float(dgm)  # python-control returns the disk gain margin in dB already
         out[f"dpm_{where}_deg"] = float(dpm)
     return out
 

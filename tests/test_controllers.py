@@ -261,3 +261,41 @@ def test_design_cli(tmp_path, capsys):
     assert (tmp_path / "LQG.npz").exists() and (tmp_path / "MS.npz").exists()
     with pytest.raises(SystemExit):
         design.main(["--out", str(tmp_path), "--controllers", "LQG,Nope"])
+
+
+def test_disk_gain_margin_is_the_balanced_disk_in_db():
+    # L = 4/(s+1)^3 (negative feedback) as P K with u = K y: the balanced disk of size a gives
+    # the gain margin 20 log10((2 + a)/(2 - a)) dB, once.
+    P = control.ss(control.tf([4.0], [1.0, 3.0, 3.0, 1.0]))
+    K = control.ss([], [], [], [[-1.0]])
+    out = robustness.disk_margins(P, K, omega=np.logspace(-2, 2, 2000))
+    for where in ("input", "output"):
+        a = out[f"dm_{where}"]
+        assert 0 < a < 2
+        assert out[f"dgm_{where}_db"] == pytest.approx(20 * np.log10((2 + a) / (2 - a)), rel=1e-9)
+
+
+def test_multiplicative_margin_reads_a_lightly_damped_peak_exactly():
+    # A 2 % mode whose peak falls between the points of the 700-point grid: ||T|| must be the true
+    # peak (a fine local scan), not the grid's reading of it.
+    grid = robustness.OMEGA
+    i = np.searchsorted(grid, 2 * np.pi * 9.0)
+    w_cl = np.sqrt(grid[i] * grid[i + 1])  # the closed-loop mode halfway between two grid points
+    w0, z = w_cl / np.sqrt(1.5), 0.02  # with the gain below, the loop's mode sits at sqrt(1.5) w0
+    P = control.ss(control.tf([w0 ** 2], [1.0, 2 * z * w0, w0 ** 2]))
+    K = control.ss([], [], [], [[-0.5]])  # u = K y: negative feedback of gain 0.5
+    rs, _ = robustness.multiplicative(P, K)
+    T = lambda w: np.abs(0.5 * freqresp(P, w)[:, 0, 0] / (1 + 0.5 * freqresp(P, w)[:, 0, 0]))  # noqa: E731
+    peak = T(np.linspace(0.9 * w_cl, 1.1 * w_cl, 400001)).max()
+    assert T(grid).max() < 0.99 * peak  # the grid alone would read it low
+    assert rs == pytest.approx(100.0 / (robustness.MULTIPLICATIVE_LEVEL * peak), rel=1e-5)
+
+
+def test_python_control_bound_admits_disk_margins():
+    import tomllib
+    from pathlib import Path
+
+    deps = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["dependencies"]
+    bound = next(d for d in deps if d.startswith("control"))
+    assert bound.split(",")[0].replace(" ", "").startswith("control>=0.10.2"), bound
+    assert hasattr(control, "disk_margins")
