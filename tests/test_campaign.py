@@ -336,7 +336,7 @@ def test_montecarlo_reports_distributions_and_margins(tmp_path):
 
 @pytest.mark.slow
 def test_full_campaign(tmp_path):
-    """The README's main job in full: 7 configurations x 3 signals x 8 loops (about 5 min on 2 cores).
+    """The README's main job in full: 7 configurations x 3 signals x 8 loops (about 3.5 min on 2 cores).
     The open loop completes everywhere; every other run is ok or aborted by the interlock."""
     out = tmp_path / "full"
     assert cli.main(["campaign", "--out", str(out)]) == 0
@@ -348,3 +348,13 @@ def test_full_campaign(tmp_path):
     assert len(list((out / "runs").glob("*.h5"))) == 168
     for sig in campaign.SIGNALS:
         assert (out / f"range_{sig}.png").exists() and (out / f"change_{sig}.png").exists()
+    # The thesis's hardware record (72 runs, every one completed on the article): on the rig all
+    # complete but LQ and LQF on the nominal configuration, unstable in the out-of-table second
+    # torsion pair (docs/closed_loop_fidelity.md); the report names each one's frequency and cause.
+    thesis = {(c, loop) for c in range(7) for loop in ("LQG", "LQGF", "MS")} | {(0, loop) for loop in ("LQ", "LQF", "InvSens")}
+    incomplete = {(int(r["config"]), r["controller"]) for r in rows
+                  if (int(r["config"]), r["controller"]) in thesis and r["status"] != "ok"}
+    assert incomplete == {(0, "LQ"), (0, "LQF")}, incomplete
+    report = (out / "report.md").read_text()
+    assert "| 0 | LQ | white-noise | aborted: " in report and "in the out-of-table mode" in report
+    assert "Predictions, not reproductions." in report
