@@ -41,9 +41,11 @@ from rig.io import atomic_write_text
 from rig.tables import markdown, write_csv
 
 DEFAULT_OUT = Path("results/montecarlo")
-HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status")
+HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status",
+          "predicted_correctly")
 SUMMARY_HEADER = ("controller", "band", "completed", "mean_db", "std_db", "p5_db", "p50_db", "p95_db", "fraction_improves_on_ol",
-                  "predicted_delta_min", "predicted_delta_max", "fraction_inside_predicted", "fraction_not_aborted")
+                  "predicted_delta_min", "predicted_delta_max", "fraction_inside_predicted", "fraction_not_aborted",
+                  "fraction_predicted_correctly")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -58,14 +60,17 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def predicted_margins(designs: dict) -> dict[str, tuple[float, float, list[str]]]:
-    """{name: (delta_min, delta_max, mode names)}: the interval of modal delta the sweep admits."""
-    from rig import lft, robustness
+def predicted_margins(designs: dict, full) -> dict[str, tuple[float, float, list[str]]]:
+    """{name: (delta_min, delta_max, mode names)}: the interval of modal delta in which the robustness
+    analysis predicts a stable loop (the rig rows of ``ironbird robustness``: the nominal article's
+    full model in the sampled loop, the measured U on the table modes)."""
+    from rig import lft, sampled_robustness
+    from rig.reference import MODE_NAMES
 
     out = {}
     for name, d in designs.items():
-        mg = robustness.modal_sweep(d.model, d.K, lft.measured_U(d.model.names))
-        out[name] = (-mg.rs_minus, mg.rs_plus, list(d.model.names))
+        mg = sampled_robustness.sampled_sweep(full, d.discrete(), lft.measured_U(MODE_NAMES), performance=False)
+        out[name] = (-mg.rs_minus.delta, mg.rs_plus.delta, list(d.model.names))
     return out
 
 
@@ -96,7 +101,10 @@ def main(argv: list[str] | None = None) -> int:
         save_loops(loops, args.out)
     except (Refused, campaign.SpecMismatch, ValueError) as exc:
         return refuse(prog, exc, executor)
-    margins = predicted_margins(designs)
+    from rig import modal_model
+    from rig.build import build_article
+
+    margins = predicted_margins(designs, modal_model.rig_model(build_article(prm, configs[0])))
     done = run_stored(tasks_, args, executor, prog, "montecarlo")
     if done is None:
         return 130
@@ -122,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
             for band in BANDS_HZ:
                 v = s["norms_db"][band]
                 better = "" if name == campaign.OPEN_LOOP or not (s["status"] == "ok" and ol["status"] == "ok") else bool(v < ol["norms_db"][band])
-                rows.append((i, name, band, "" if not np.isfinite(v) else round(float(v), 3), better, delta, inside, s["status"]))
+                right = "" if inside == "" else bool(inside == (s["status"] == "ok"))
+                rows.append((i, name, band, "" if not np.isfinite(v) else round(float(v), 3), better, delta, inside, s["status"], right))
     write_csv(args.out / "montecarlo.csv", HEADER, rows)
     write_csv(args.out / "draws.csv", ["draw", "left_mass_kg", "left_span_m", "left_chord_fraction", "right_mass_kg", "right_span_m",
                                        "right_chord_fraction"] + [f"{n}_hz" for n in sorted(nominal_f)], draw_rows)
@@ -134,9 +143,11 @@ def main(argv: list[str] | None = None) -> int:
           f"Draws uniform within the real configurations' sandbag ranges (draw seed {args.draw_seed}); "
           f"{settings.duration_s:g} s runs; controllers designed on `{args.model_source}`. "
           f"This invocation: {counts['ran']} runs in {counts['wall_s']:.1f} s ({rate:.1f} runs/min), {counts['reused']} reused.", "",
-          "Norms in dB re 1 (in/s^2)/V. Predicted delta interval: the modal sweep's stable interval on the design model "
-          f"(measured U; +-{DELTA_CAP:g} is the sweep's cap: no loss of stability found up to there); inside: the draw's "
-          "fitted delta lies in it. fraction_not_aborted is what the rig says about the same draws.", "",
+          "Norms in dB re 1 (in/s^2)/V. Predicted delta interval: the modal sweep's stable interval on the nominal "
+          "article's full model in the rig's sampled loop (measured U on the table modes; an end at the sweep's limit, "
+          f"-{DELTA_CAP:g} or where a mode's stiffness reaches zero, means no loss of stability found up to there); "
+          "inside: the draw's fitted delta lies in it, the prediction that its loop is stable. fraction_not_aborted is "
+          "what the rig says about the same draws; fraction_predicted_correctly: the prediction and the rig agree.", "",
           table]
     if args.plots == "on":
         for band in BANDS_HZ:
@@ -147,6 +158,10 @@ def main(argv: list[str] | None = None) -> int:
         md += ["", "Designs that failed (left out):", ""] + [f"- {f}" for f in failed]
     atomic_write_text(args.out / "montecarlo.md", "\n".join(md) + "\n")
     print(table)
+    judged = [r[8] for r in rows if r[8] != "" and r[2] == next(iter(BANDS_HZ))]
+    if judged:
+        print(f"{prog}: the robustness analysis predicted the closed-loop stability (the run completing) of "
+              f"{np.mean(judged):.1%} of {len(judged)} draw x controller pairs")
     print(f"{prog}: {len(summaries)} runs ({counts['ran']} ran at {rate:.1f} runs/min, {counts['reused']} reused); wrote montecarlo.csv to {args.out}")
     return exit_status(prog, summaries, failed)
 
@@ -161,9 +176,11 @@ def summarise(rows, names, margins) -> list[list]:
             inside = [r[6] for r in mine if r[6] != ""]
             lo, hi = margins[name][:2] if name in margins else ("", "")
             stats = [float(np.mean(v)), float(np.std(v)), *(float(np.percentile(v, q)) for q in (5, 50, 95))] if v.size else [""] * 5
+            right = [r[8] for r in mine if r[8] != ""]
             out.append([name, band, int(v.size), *stats, float(np.mean(better)) if better else "",
                         lo, hi, float(np.mean(inside)) if inside else "",
-                        float(np.mean([r[7] == "ok" for r in mine])) if mine else ""])
+                        float(np.mean([r[7] == "ok" for r in mine])) if mine else "",
+                        float(np.mean(right)) if right else ""])
     return out
 
 

@@ -1,22 +1,26 @@
 """Robustness of the controller suite: 20 % multiplicative, modal-delta sweep, mu, disk margins,
-and a check of the predicted delta margins against closed-loop runs on the rig.
+and the analysis's prediction of each configuration checked against the rig.
 
     ironbird robustness --model-source {analytic,identified,fe-thesis} --out DIR
                         [--controllers LIST] [--identified DIR] [--rig-check on|off] [--rig-seconds S]
 
 The controllers are designed as ``ironbird design`` does (same model source, nominal configuration).
-Writes DIR/robustness.csv (controller,rs_mult_pct,rp_mult_pct,rs_modal_pct,rp_modal_pct, then
-evaluated_on (design: the reduced design model; rig: every mode of the linearised article),
-mu_margin_pct, delta_minus, delta_plus, disk margins at the plant input and output), DIR/robustness.md,
-DIR/mu.png and, with the rig check (default on), DIR/rig_check.csv: per controller and sandbag
-configuration the configuration's fitted delta (its surveyed frequencies against the nominal, with
-the measured U), whether the modal sweep predicts a stable loop there, the rig's sampled linear
-loop for that configuration, and a closed-loop white-noise run on the rig (status, growth of the
-accelerometer RMS from the first to the last second).
+Writes DIR/robustness.csv: per controller two rows, ``evaluated_on`` = design (the reduced design
+model in continuous time, the thesis's analysis) and rig (every mode of the linearised nominal
+article in the rig's sampled loop: held input, 0.25 ms delay, amplifier, ADXL203 filter;
+``rig.sampled_robustness``), with columns controller,rs_mult_pct,rp_mult_pct,rs_modal_pct,
+rp_modal_pct,evaluated_on,mu_margin_pct,delta_minus,delta_plus, disk margins at the plant input and
+output (dB, deg), and for the modal margins where each fails: rs_modal_limit / rp_modal_limit
+(``instability``, ``performance`` or ``sweep limit``: the family ends there, a bound rather than a
+found margin), rs_modal_hz / rp_modal_hz and rs_modal_mode / rp_modal_mode. DIR/robustness.md
+(with the confusion matrix of prediction against rig), DIR/mu.png and, with the rig check (default
+on), DIR/rig_check.csv: per controller and configuration the fitted delta, the prediction
+(predicted_stable, predicted_least_damped_hz, predicted_least_damping from the nominal family
+member at that delta), the configuration's own sampled loop (rig_linear_stable, spectral radius,
+frequency, least damped pole) and a closed-loop run at the campaign's white-noise level
+(rig_run_status, rig_run_growth, and rig_stable: completed and not growing).
 
-Margins are percent of a unit delta (or of the 20 % multiplicative level); the modal sweep stops at
-500 % or where a mode's stiffness 1 + 2 U delta reaches zero (the family ends there), so the
-largest value a margin can take is min(500, 100 / (2 max|U|)).
+Margins are percent of a unit delta (or of the 20 % multiplicative level).
 """
 
 from __future__ import annotations
@@ -30,49 +34,63 @@ from tqdm import tqdm
 
 from controllers import suite
 from experiments.design import add_model_arguments, controller_list, design_or_report, models_or_report
-from rig import lft, robustness
+from rig import lft, robustness, sampled_robustness
+from rig.reference import MODE_NAMES
 from rig.io import atomic_write_text
 from rig.reference import CONFIG_IDS
 from rig.tables import markdown, write_csv
 
 HEADER = ("controller", "rs_mult_pct", "rp_mult_pct", "rs_modal_pct", "rp_modal_pct", "evaluated_on", "mu_margin_pct",
-          "delta_minus", "delta_plus", "dm_input", "dgm_input_db", "dpm_input_deg", "dm_output", "dgm_output_db", "dpm_output_deg")
+          "delta_minus", "delta_plus", "dm_input", "dgm_input_db", "dpm_input_deg", "dm_output", "dgm_output_db", "dpm_output_deg",
+          "rs_modal_limit", "rs_modal_hz", "rs_modal_mode", "rp_modal_limit", "rp_modal_hz", "rp_modal_mode")
 CHECK_HEADER = ("controller", "config", "delta_fit", "predicted_stable", "rig_linear_stable", "rig_loop_spectral_radius",
-                "rig_loop_worst_hz", "rig_run_status", "rig_run_growth")
-
+                "rig_loop_worst_hz", "rig_run_status", "rig_run_growth", "rig_stable", "predicted_least_damped_hz",
+                "predicted_least_damping", "rig_least_damped_hz", "rig_least_damping")
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ironbird robustness", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--controllers", type=controller_list, default=list(suite.NAMES), help="comma list or 'all' (default all)")
     p.add_argument("--rig-check", choices=("on", "off"), default="on", help="compare the delta margins with the rig's configurations (default on)")
-    p.add_argument("--rig-seconds", type=float, default=3.0, help="length of each closed-loop check run (s, default 3)")
+    p.add_argument("--rig-seconds", type=float, default=8.0, help="length of each closed-loop check run (s, default 8; growth compares seconds 2-4 with the last 2)")
     p.add_argument("--seed", type=int, default=0, help="seed of the check runs' noise and disturbance")
     p.add_argument("--plots", choices=("on", "off"), default="on")
     add_model_arguments(p)
     return p
 
 
-def analyse(design, plant, evaluated_on: str) -> tuple[tuple, robustness.ModalMargins]:
-    U = lft.measured_U(design.model.names)
+def _failure_columns(f) -> tuple:
+    return (f.limit, "" if not np.isfinite(f.frequency_hz) else round(f.frequency_hz, 2), f.mode)
+
+
+def analyse(design, plant, evaluated_on: str) -> tuple[tuple, sampled_robustness.SampledMargins]:
+    """One robustness.csv row: ``design`` rows on the reduced design model in continuous time
+    (the thesis's analysis); ``rig`` rows on the rig's full linear model in its sampled loop."""
+    U = lft.measured_U(MODE_NAMES)
     P = plant.ss()
     rs, rp = robustness.multiplicative(P, design.K)
-    mg = robustness.modal_sweep(plant, design.K, U)
-    mu = robustness.mu_margin_pct(plant, design.K, U)
+    if evaluated_on == "design":
+        mg = sampled_robustness.continuous_sweep(plant, design.K, U)
+        mu = robustness.mu_margin_pct(plant, design.K, U)
+    else:
+        mg = sampled_robustness.sampled_sweep(plant, design.discrete(), U)
+        mu = 100.0 * mg.rs.delta  # one real scalar: the sweep's crossing is the exact mu margin
     dm = robustness.disk_margins(P, design.K)
-    row = (design.name, rs, rp, mg.rs_pct, mg.rp_pct, evaluated_on, mu, -mg.rs_minus, mg.rs_plus,
-           dm["dm_input"], dm["dgm_input_db"], dm["dpm_input_deg"], dm["dm_output"], dm["dgm_output_db"], dm["dpm_output_deg"])
+    row = (design.name, rs, rp, 100 * mg.rs.delta, 100 * mg.rp.delta, evaluated_on, mu, -mg.rs_minus.delta, mg.rs_plus.delta,
+           dm["dm_input"], dm["dgm_input_db"], dm["dpm_input_deg"], dm["dm_output"], dm["dgm_output_db"], dm["dpm_output_deg"],
+           *_failure_columns(mg.rs), *_failure_columns(mg.rp))
     return row, mg
 
 
-def rig_check(designs, margins, args) -> list[tuple]:
-    """Each controller on each sandbag configuration: fitted delta, prediction, linear loop, rig run."""
-    from rig import configurations, modal, modal_model, params, signals
+def rig_check(designs, margins, nominal_full, args) -> list[tuple]:
+    """Each controller on each sandbag configuration: fitted delta, the prediction (from the nominal
+    sampled-loop analysis), the configuration's own sampled loop, and a closed-loop run's verdict."""
+    from rig import configurations, modal, modal_model, params
     from rig.build import build_article
-    from rig.runner import run_experiment
 
     prm = params.load(args.parameters)
     configs = configurations.load_all(prm, args.configurations)
+    U = lft.measured_U(MODE_NAMES)
     rows = []
     nominal = None
     for c in tqdm(CONFIG_IDS, desc="rig check", unit="config"):
@@ -81,28 +99,34 @@ def rig_check(designs, margins, args) -> list[tuple]:
         full = modal_model.rig_model(article, modes)
         f = modal_model.analytic_model(article, modes)
         nominal = f if c == 0 else nominal
-        volts = signals.excitation("white-noise", args.rig_seconds, 1.0, seed=args.seed + c)
         for d in designs:
             names = list(d.model.names)
-            U = np.array([lft.measured_U(names)[n] for n in names])
-            delta = robustness.fitted_delta(f.select(names).frequencies_hz, nominal.select(names).frequencies_hz, U)
-            mg = margins[d.name]
-            predicted = -mg.rs_minus < delta < mg.rs_plus
+            Ud = np.array([U[n] for n in names])
+            delta = robustness.fitted_delta(f.select(names).frequencies_hz, nominal.select(names).frequencies_hz, Ud)
             dc = d.discrete()
-            rho, f_worst = robustness.rig_loop_worst(full, dc)
-            stable = rho < 1
-            run = run_experiment(article, volts, dc, seed=args.seed + c)
-            acc = run["accel_in_s2"]
-            n1 = int(run.sample_rate_hz)
-            growth = float(np.std(acc[-n1:]) / max(np.std(acc[:n1]), 1e-12)) if len(acc) >= 2 * n1 else float("nan")
-            rows.append((d.name, c, delta, predicted, stable, f"{rho:.7f}", f_worst, run.status, growth))
+            pred = sampled_robustness.predict(nominal_full, dc, U, margins[d.name], delta)
+            z = np.linalg.eigvals(robustness.rig_loop_A(full, dc))
+            i = int(np.argmax(np.abs(z)))
+            rho, f_worst = float(abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * dc.dt))
+            f_rig, z_rig = sampled_robustness.least_damped(z, dc.dt)
+            v = sampled_robustness.rig_verdict(article, dc, args.rig_seconds, seed=args.seed + c)
+            rows.append((d.name, c, delta, pred.stable, rho < 1, f"{rho:.7f}", f_worst, v.status, v.growth, v.stable,
+                         pred.frequency_hz, pred.damping_ratio, f_rig, z_rig))
     return rows
+
+
+def confusion(check) -> tuple[str, list[tuple]]:
+    """Markdown confusion matrix of predicted_stable against rig_stable, and the disagreements."""
+    cell = lambda p, r: sum(1 for row in check if row[3] == p and row[9] == r)  # noqa: E731
+    text = markdown(("predicted \\ rig", "rig stable", "rig unstable"),
+                    [("stable", cell(True, True), cell(True, False)), ("unstable", cell(False, True), cell(False, False))])
+    return text, [row for row in check if row[3] != row[9]]
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if not args.rig_seconds > 2:
-        print(f"ironbird robustness: --rig-seconds {args.rig_seconds} must exceed 2 s (growth compares the first and last second)", file=sys.stderr)
+    if not args.rig_seconds >= 6:
+        print(f"ironbird robustness: --rig-seconds {args.rig_seconds} must be at least 6 s (three 2 s windows)", file=sys.stderr)
         return 2
     models = models_or_report(args, "ironbird robustness")
     if models is None:
@@ -117,33 +141,59 @@ def main(argv: list[str] | None = None) -> int:
             failed.append(name)
             continue
         designs.append(d)
-        row, mg = analyse(d, d.model, "design")
-        margins[name] = mg
+        rows.append(analyse(d, d.model, "design")[0])
+        row, margins[name] = analyse(d, full, "rig")
         rows.append(row)
-        rows.append(analyse(d, full, "rig")[0])
         mus[name] = robustness.mu_repeated_real(d.model, d.K, lft.measured_U(d.model.names))
     write_csv(args.out / "robustness.csv", HEADER, rows)
+    shown = HEADER[:9] + HEADER[15:]
+    table = [r[:9] + r[15:] for r in rows]
     md = (f"# Robustness of the controllers designed on the {args.model_source} model\n\n"
           "Percent of a unit modal delta (measured U) or of the 20 % multiplicative level admitted. "
-          "`design`: the reduced design model; `rig`: every mode of the linearised article.\n\n"
-          + markdown(HEADER[:9], [r[:9] for r in rows], digits=1))
+          "`design`: the reduced design model in continuous time (the thesis's analysis); `rig`: every mode of the "
+          "linearised nominal article in the rig's sampled loop (held input, 0.25 ms delay, amplifier, ADXL203 "
+          "filter), the measured U on the table modes. `*_limit`: `instability` (or `performance`) where the "
+          "criterion fails, at `*_hz` in `*_mode`; `sweep limit` where the family ends (a mode's stiffness "
+          "1 + 2 U delta reaching zero, or 500 %) with the criterion still met: a bound, not a found margin. "
+          "On the rig rows `mu_margin_pct` is the sweep's: for one real scalar delta the first crossing of the "
+          "unit circle is the exact mu margin.\n\n"
+          + markdown(shown, table, digits=1))
     if args.plots == "on" and mus:
         from controllers.plots import plot_mu
 
         plot_mu(args.out / "mu.png", robustness.OMEGA / (2 * np.pi), mus)
         md += "\n![mu](mu.png)\n"
     if args.rig_check == "on" and designs:
-        check = rig_check(designs, margins, args)
+        check = rig_check(designs, margins, full, args)
         write_csv(args.out / "rig_check.csv", CHECK_HEADER, check)
-        agree = sum(1 for r in check if r[3] == (r[4] and r[7] == "ok" and r[8] < 3))
+        matrix, disagree = confusion(check)
+        loop_agree = sum(1 for r in check if r[3] == r[4])
         md += ("\n## Prediction against the rig\n\nEach configuration's delta is fitted to its surveyed frequencies "
-               "(least squares with the measured U over the design's modes). Predicted: inside the modal sweep's "
-               "stable interval. Rig: the sampled linear loop of that configuration, and a white-noise run with the "
-               f"controller ({args.rig_seconds:g} s; growth = accelerometer RMS last second / first second).\n\n"
-               + markdown(CHECK_HEADER, check, digits=3)
-               + f"\nPrediction and rig agree in {agree} of {len(check)} cases.\n")
+               "(least squares with the measured U over the design's modes). Predicted: inside the rig rows' stable "
+               "interval, with the least damped pole of the nominal family member at that delta. Rig: a closed-loop "
+               f"run on that configuration ({sampled_robustness.CHECK_AMPLITUDE_V:g} V rms white noise, the campaign's "
+               f"level, {args.rig_seconds:g} s): `rig_stable` when it completes and its accelerometer RMS over the last "
+               f"2 s is under {sampled_robustness.GROWTH_LIMIT:g} times that of seconds 2-4; and the configuration's own "
+               "sampled loop (`rig_linear_stable`).\n\n"
+               + matrix
+               + f"\nPrediction and rig run agree in {len(check) - len(disagree)} of {len(check)} cells; "
+               f"prediction and the configuration's own sampled loop in {loop_agree} of {len(check)}.\n")
+        if disagree:
+            md += "\nDisagreements, with the configuration's own sampled loop as the cause's evidence:\n\n" + "".join(
+                f"- {r[0]} in configuration {r[1]}: predicted {'stable' if r[3] else 'unstable'}, run {r[7]} (growth {r[8]:.2f}); "
+                f"its sampled loop is {'stable' if r[4] else 'unstable'} (spectral radius {r[5]} at {r[6]:.1f} Hz)"
+                + (": a stable loop that the interlock stopped" if r[4] and not r[9] else "")
+                + (": the deadzone keeps the unstable loop open at this level" if not r[4] and r[9] else "") + "\n"
+                for r in disagree)
+        loop_only = [r for r in check if r[3] != r[4]]
+        if loop_only:
+            md += "\nWhere the prediction and the configuration's sampled loop differ:\n\n" + "".join(
+                f"- {r[0]} in configuration {r[1]}: predicted {'stable' if r[3] else 'unstable'}, the sampled loop's "
+                f"spectral radius {r[5]} at {r[6]:.1f} Hz (run: {r[7]}, growth {r[8]:.2f})\n" for r in loop_only)
+        md += "\n" + markdown(CHECK_HEADER, check, digits=3)
+        print(matrix)
     atomic_write_text(args.out / "robustness.md", md)
-    print(markdown(HEADER[:9], [r[:9] for r in rows], digits=1))
+    print(markdown(shown, table, digits=1))
     print(f"wrote robustness.csv to {args.out}")
     return 1 if failed else 0
 

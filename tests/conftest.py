@@ -17,3 +17,4 @@ def configs(prm):
 @pytest.fixture(scope="session")
 def nominal(prm, configs):
     return build_article(prm, configs[0])
+

@@ -327,6 +327,11 @@ def test_montecarlo_reports_distributions_and_margins(tmp_path):
     s = summary[("LQGF", "2-16")]
     assert int(s["completed"]) == 2 and 0.0 <= float(s["fraction_improves_on_ol"]) <= 1.0
     assert float(s["predicted_delta_min"]) < 0 < float(s["predicted_delta_max"])
+    # The prediction is scored against the rig: the draws whose run completed as predicted.
+    mine = [r for r in rows if r["controller"] == "LQGF" and r["band"] == "2-16"]
+    right = [(r["inside_predicted_margin"] == "True") == (r["status"] == "ok") for r in mine]
+    assert [r["predicted_correctly"] == "True" for r in mine] == right
+    assert float(s["fraction_predicted_correctly"]) == pytest.approx(np.mean(right))
     deltas = [float(r["fitted_delta"]) for r in rows if r["controller"] == "LQGF"]
     assert all(np.isfinite(deltas)) and len(set(deltas)) == 2  # one fitted delta per draw
     draws = read_csv(out / "draws.csv")

@@ -299,3 +299,50 @@ def test_python_control_bound_admits_disk_margins():
     bound = next(d for d in deps if d.startswith("control"))
     assert bound.split(",")[0].replace(" ", "").startswith("control>=0.10.2"), bound
     assert hasattr(control, "disk_margins")
+
+
+def test_sampled_sweep_names_its_limits_and_finds_crossings(models, fe_designs):
+    from rig import sampled_robustness as sr
+    from rig.runner import DiscreteController
+
+    full, U = models["full"], lft.measured_U(MODE_NAMES)
+    zero = DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), np.zeros((2, 4)), 0.002)
+    m = sr.sampled_sweep(full, zero, U, performance=False)
+    # The open loop never goes unstable: both ends are the family's, not margins.
+    assert m.rs_minus.limit == m.rs_plus.limit == sr.SWEEP_LIMIT
+    assert m.rs_plus.delta == pytest.approx(1 / (2 * max(abs(u) for u in U.values())), rel=1e-5)
+    assert m.rs_minus.delta == pytest.approx(robustness.DELTA_CAP)
+    # LQ spills over into the second torsion pair on the nominal rig: no margin at all, and where.
+    lq = sr.sampled_sweep(full, fe_designs["LQ"].discrete(), U, performance=False)
+    assert lq.rs.limit == sr.INSTABILITY and lq.rs.delta == 0.0
+    assert 30 < lq.rs.frequency_hz < 36 and lq.rs.mode.startswith("out-of-table")
+    # A found margin is a crossing: MS on its design model (continuous) is stable just inside it.
+    from rig.statespace import closed_loop_A, is_stable
+
+    d = fe_designs["MS"]
+    ms = sr.continuous_sweep(d.model, d.K, U)
+    f = ms.rs_plus
+    assert f.limit == sr.INSTABILITY and 0.5 < f.delta < 3
+    member = lambda delta: closed_loop_A(d.model.perturbed(delta, U).ss(mm.CONTROL_INPUTS), d.K)  # noqa: E731
+    assert is_stable(member(f.delta - 2 * sr.TOL)) and not is_stable(member(f.delta + 2 * sr.TOL))
+
+
+def test_robustness_cli_predicts_the_rig(tmp_path):
+    import csv
+
+    from experiments import robustness as cli_robustness
+
+    read_csv_rows = lambda path: list(csv.DictReader(open(path, newline="")))  # noqa: E731
+
+    out = tmp_path / "rob"
+    assert cli_robustness.main(["--model-source", "fe-thesis", "--out", str(out), "--controllers", "LQG,LQ", "--plots", "off"]) == 0
+    rows = read_csv_rows(out / "robustness.csv")
+    rig = {r["controller"]: r for r in rows if r["evaluated_on"] == "rig"}
+    assert rig["LQ"]["rs_modal_limit"] == "instability" and float(rig["LQ"]["rs_modal_pct"]) == 0.0
+    assert rig["LQG"]["rs_modal_limit"] == "sweep limit"  # a bound, said so, not a found margin
+    check = read_csv_rows(out / "rig_check.csv")
+    assert len(check) == 14 and {"rig_stable", "predicted_least_damped_hz"} <= set(check[0])
+    for r in check:
+        assert r["predicted_stable"] == r["rig_stable"] == ("True" if r["controller"] == "LQG" else "False"), r
+    md = (out / "robustness.md").read_text()
+    assert "| predicted \\ rig | rig stable | rig unstable |" in md and "agree in 14 of 14 cells" in md
