@@ -30,6 +30,7 @@ from rig.modal import RIGID_BODY_LIMIT_HZ
 from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
 from rig.params import Parameters
 from rig.reference import MODE_NAMES
+from rig.sampled_robustness import mode_near
 from rig.statespace import closed_loop_A
 
 LOOP = "rig"  # the loop as the rig runs it
@@ -239,20 +240,6 @@ def report(results: list[LoopResult]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def nearest_mode(plant: ModalModel, frequency_hz: float) -> str:
-    """The plant's mode nearest a frequency, named as the report names it."""
-    i = int(np.argmin(np.abs(np.asarray(plant.frequencies_hz) - frequency_hz)))
-    f = float(plant.frequencies_hz[i])
-    name = plant.names[i]
-    if f < RIGID_BODY_LIMIT_HZ:
-        kind = "suspension mode"
-    elif name in MODE_NAMES:
-        kind = name
-    else:
-        kind = "out-of-table mode"
-    return f"{kind} ({f:.1f} Hz)"
-
-
 def explain(design: suite.Design, plant: ModalModel) -> dict:
     """The sampled loop of one design on one plant: radius, frequency, mode, and the variants that stabilise it."""
     rows = {v: _worst(LOOP_VARIANTS[v][0](plant), design, LOOP_VARIANTS[v][1]) for v in LOOP_VARIANTS}
@@ -261,7 +248,7 @@ def explain(design: suite.Design, plant: ModalModel) -> dict:
     if rho < 1.0:
         cause = f"sampled loop stable (spectral radius {rho:.6f}): the interlock stopped a stable loop"
     else:
-        cause = (f"sampled loop unstable (spectral radius {rho:.4f}) in the {nearest_mode(plant, f)}; "
+        cause = (f"sampled loop unstable (spectral radius {rho:.4f}) in the {mode_near(plant, f)} mode; "
                  f"stable with: {', '.join(fixes) if fixes else 'none of the loop and plant variants'}")
     return {"spectral_radius": rho, "frequency_hz": f, "cause": cause}
 

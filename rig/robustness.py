@@ -7,9 +7,8 @@ with u = K y. Output sensitivity S = (I - P K)^-1, complementary sensitivity T =
   || |W1 S| + |0.2 T| ||_inf < 1 with W1 = 1 / sup_w ||P|| (largest singular values, added per
   frequency). Reported as the percentage of the 20 % level admitted: 100 / (0.2 sup ||T||) for
   stability; for performance the largest alpha with sup (s(W1 S) + alpha 0.2 s(T)) < 1.
-- Modal delta (``rig.lft``): delta swept in both directions until the closed loop loses internal
-  stability (rs) or the performance test sup_w ||S P|| < sup_w ||P|| of that plant fails (rp);
-  the margin is 100 min(|delta_-|, |delta_+|) percent of a unit delta.
+- Modal delta (``rig.lft``): the sweeps live in ``rig.sampled_robustness`` (continuous, on the
+  design model, and in the rig's sampled loop on its full model); this module holds the loop.
 - Structured singular value for Delta = delta I (one repeated real scalar): exact, from the real
   eigenvalues of M(jw), the closed loop seen by the delta channels: mu(w) = max |real lambda|.
   1 / sup mu is the stability margin, which the sweep must reproduce.
@@ -27,7 +26,7 @@ from rig.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
 from rig import lft
 from rig.actuators import NOMINAL as NOMINAL_ACTUATOR
 from rig.daq import COMPUTE_DELAY_S
-from rig.modal_model import CONTROL_INPUTS, ModalModel, ModelError
+from rig.modal_model import CONTROL_INPUTS, ModalModel
 
 MULTIPLICATIVE_LEVEL = 0.2
 DELTA_CAP = 5.0  # sweeps stop at 500 % of a unit delta
@@ -69,67 +68,6 @@ def multiplicative(P: control.StateSpace, K: control.StateSpace, omega=OMEGA, le
     w1S = _sigma_max(S) / float(p_peak)
     rp = 0.0 if np.any(w1S >= 1) else 100.0 * float(np.min((1 - w1S) / (level * sT)))
     return float(rs), float(rp)
-
-
-def _stable(model: ModalModel, K, delta: float, U) -> bool:
-    try:
-        P = model.perturbed(delta, U).ss(CONTROL_INPUTS)
-    except ModelError:
-        return False
-    return is_stable(closed_loop_A(P, K))
-
-
-def _performs(model: ModalModel, K, delta: float, U, omega=OMEGA) -> bool:
-    try:
-        P = model.perturbed(delta, U).ss(CONTROL_INPUTS)
-    except ModelError:
-        return False
-    if not is_stable(closed_loop_A(P, K)):
-        return False
-    Pj, Kj = freqresp(P, omega), freqresp(K, omega)
-    S, _ = sensitivities(Pj, Kj)
-    return bool(np.max(_sigma_max(S @ Pj)) < np.max(_sigma_max(Pj)))
-
-
-def _first_failure(test, direction: float, step: float = 0.05, cap: float = DELTA_CAP, tol: float = 1e-3) -> float:
-    """Smallest |delta| along ``direction`` at which test(delta) fails (cap if none), by grid then bisection."""
-    if not test(0.0):
-        return 0.0
-    prev = 0.0
-    d = step
-    while d <= cap + 1e-12:
-        if not test(direction * d):
-            lo, hi = prev, d
-            while hi - lo > tol:
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if test(direction * mid) else (lo, mid)
-            return lo
-        prev, d = d, d + step
-    return cap
-
-
-@dataclass(frozen=True)
-class ModalMargins:
-    rs_minus: float  # delta at which stability is lost, raising the frequencies (delta < 0 with U < 0)
-    rs_plus: float
-    rp_minus: float
-    rp_plus: float
-
-    @property
-    def rs_pct(self) -> float:
-        return 100.0 * min(self.rs_minus, self.rs_plus)
-
-    @property
-    def rp_pct(self) -> float:
-        return 100.0 * min(self.rp_minus, self.rp_plus)
-
-
-def modal_sweep(model: ModalModel, K: control.StateSpace, U: dict[str, float]) -> ModalMargins:
-    """Delta sweep of the family w_k (1 + U_k delta) with K in the loop (both signs of delta)."""
-    st = lambda d: _stable(model, K, d, U)  # noqa: E731
-    pf = lambda d: _performs(model, K, d, U)  # noqa: E731
-    return ModalMargins(_first_failure(st, -1.0), _first_failure(st, +1.0), _first_failure(pf, -1.0, step=0.1),
-                        _first_failure(pf, +1.0, step=0.1))
 
 
 def delta_loop(model: ModalModel, K: control.StateSpace, U: dict[str, float]) -> control.StateSpace:

@@ -361,5 +361,5 @@ def test_full_campaign(tmp_path):
                   if (int(r["config"]), r["controller"]) in thesis and r["status"] != "ok"}
     assert incomplete == {(0, "LQ"), (0, "LQF")}, incomplete
     report = (out / "report.md").read_text()
-    assert "| 0 | LQ | white-noise | aborted: " in report and "in the out-of-table mode" in report
+    assert "| 0 | LQ | white-noise | aborted: " in report and "in the out-of-table 3" in report
     assert "Predictions, not reproductions." in report

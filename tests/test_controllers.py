@@ -8,7 +8,7 @@ from scipy.signal import butter, filtfilt
 
 from controllers import DesignError, hinf, lqg, suite
 from rig.statespace import freqresp, is_stable, parts
-from rig import lft, modal, modal_model as mm, robustness
+from rig import lft, modal, modal_model as mm, robustness, sampled_robustness
 from rig.reference import MODE_NAMES, fe_frequencies_hz
 
 
@@ -140,15 +140,15 @@ def test_mu_reproduces_the_delta_sweep(fe_designs):
     for name in ("LQG", "MS"):
         d = fe_designs[name]
         U = lft.measured_U(d.model.names)
-        sweep = robustness.modal_sweep(d.model, d.K, U)
-        assert robustness.mu_margin_pct(d.model, d.K, U) == pytest.approx(sweep.rs_pct, rel=0.01), name
+        sweep = sampled_robustness.continuous_sweep(d.model, d.K, U)
+        assert robustness.mu_margin_pct(d.model, d.K, U) == pytest.approx(100 * sweep.rs.delta, rel=0.01), name
 
 
 def test_robustness_figures_are_reproducible(models):
     d1 = suite.design("LQG", models["fe-thesis"])
     d2 = suite.design("LQG", models["fe-thesis"])
-    a = robustness.multiplicative(d1.model.ss(), d1.K) + (robustness.modal_sweep(d1.model, d1.K, lft.measured_U(d1.model.names)).rs_pct,)
-    b = robustness.multiplicative(d2.model.ss(), d2.K) + (robustness.modal_sweep(d2.model, d2.K, lft.measured_U(d2.model.names)).rs_pct,)
+    a = robustness.multiplicative(d1.model.ss(), d1.K) + (sampled_robustness.continuous_sweep(d1.model, d1.K, lft.measured_U(d1.model.names)).rs,)
+    b = robustness.multiplicative(d2.model.ss(), d2.K) + (sampled_robustness.continuous_sweep(d2.model, d2.K, lft.measured_U(d2.model.names)).rs,)
     assert a == b
     assert 0 < a[0] and 0 <= a[1] <= a[0]
 
