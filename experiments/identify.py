@@ -145,6 +145,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.common import config_list
+from rig.lft import uncertainty_coefficients
 from rig.identification import FIT_BAND_HZ, IdentificationError, default_orders, estimate_frf_records, lsfd, mac
 from rig.identification.frf import FRF
 from rig.identification.lscf import ModalModel, check_orders, pole_from_modal
@@ -726,37 +727,6 @@ def score_rows(ident: Identification, true: dict) -> list[tuple]:
         else:
             rows.append((ident.config, k + 1, name, m.f_hz, m.zeta, t.f_hz, t.zeta, mac(m.shape, t.shape)))
     return rows
-
-
-# ----------------------------------------------------------------------------- uncertainty coefficients
-def uncertainty_coefficients(moments: dict, frequencies: dict) -> list[dict]:
-    """OLS of each mode's frequency against the added-mass moment, U_k as the thesis defined it.
-
-    ``moments`` {config: tau (kg m)}, ``frequencies`` {config: (6,) Hz in MODE_NAMES order, nan
-    where not identified}. Per mode: omega_k = a_k + b_k tau (rad/s, ordinary least squares over
-    the configurations with a value), and with delta = tau / tau_max (tau_max the largest moment
-    of the configurations fitted, so 0 <= delta <= 1 spans them): omega_k = a_k (1 + U_k delta),
-    U_k = b_k tau_max / a_k. The nominal frequency is the fit's intercept (the article without
-    sandbags). This normalisation reproduces the thesis's published U from its own Table A to
-    about 10-30 % with this model's sandbag moments (the mid-range alternative, delta in [-1, 1]
-    about the mean moment, gives half of it). Needs three configurations with distinct moments.
-    """
-    configs = sorted(moments)
-    out = []
-    for k, name in enumerate(MODE_NAMES):
-        tau = np.array([moments[c] for c in configs if np.isfinite(frequencies[c][k])])
-        w = np.array([2 * np.pi * frequencies[c][k] for c in configs if np.isfinite(frequencies[c][k])])
-        if tau.size < 3 or np.ptp(tau) <= 0:
-            raise ValueError(f"uncertainty coefficient of {name}: needs the mode in at least 3 configurations with "
-                             f"distinct added-mass moments (have {tau.size})")
-        X = np.column_stack([np.ones_like(tau), tau])
-        (a, b), *_ = np.linalg.lstsq(X, w, rcond=None)
-        pred = X @ [a, b]
-        ss = np.sum((w - w.mean()) ** 2)
-        out.append({"mode": k + 1, "name": name, "a_rad_s": float(a), "b_rad_s_per_kg_m": float(b),
-                    "tau_max_kg_m": float(tau.max()), "U": float(b * tau.max() / a),
-                    "r2": float(1 - np.sum((w - pred) ** 2) / ss) if ss > 0 else float("nan"), "n_configs": int(tau.size)})
-    return out
 
 
 # ----------------------------------------------------------------------------- outputs per configuration

@@ -26,6 +26,36 @@ def measured_U(names=MODE_NAMES) -> dict[str, float]:
     return {n: float(U[MODE_NAMES.index(n)]) for n in names if n in MODE_NAMES}
 
 
+def uncertainty_coefficients(moments: dict, frequencies: dict, names=MODE_NAMES) -> list[dict]:
+    """OLS of each mode's frequency against the added-mass moment, U_k as the thesis defined it.
+
+    ``moments`` {config: tau (kg m)}, ``frequencies`` {config: Hz in ``names`` order, nan where
+    not identified}. Per mode: omega_k = a_k + b_k tau (rad/s, ordinary least squares over
+    the configurations with a value), and with delta = tau / tau_max (tau_max the largest moment
+    of the configurations fitted, so 0 <= delta <= 1 spans them): omega_k = a_k (1 + U_k delta),
+    U_k = b_k tau_max / a_k. The nominal frequency is the fit's intercept (the article without
+    sandbags). This normalisation reproduces the thesis's published U from its own Table A to
+    about 10-30 % with this model's sandbag moments (the mid-range alternative, delta in [-1, 1]
+    about the mean moment, gives half of it). Needs three configurations with distinct moments.
+    """
+    configs = sorted(moments)
+    out = []
+    for k, name in enumerate(names):
+        tau = np.array([moments[c] for c in configs if np.isfinite(frequencies[c][k])])
+        w = np.array([2 * np.pi * frequencies[c][k] for c in configs if np.isfinite(frequencies[c][k])])
+        if tau.size < 3 or np.ptp(tau) <= 0:
+            raise ValueError(f"uncertainty coefficient of {name}: needs the mode in at least 3 configurations with "
+                             f"distinct added-mass moments (have {tau.size})")
+        X = np.column_stack([np.ones_like(tau), tau])
+        (a, b), *_ = np.linalg.lstsq(X, w, rcond=None)
+        pred = X @ [a, b]
+        ss = np.sum((w - w.mean()) ** 2)
+        out.append({"mode": k + 1, "name": name, "a_rad_s": float(a), "b_rad_s_per_kg_m": float(b),
+                    "tau_max_kg_m": float(tau.max()), "U": float(b * tau.max() / a),
+                    "r2": float(1 - np.sum((w - pred) ** 2) / ss) if ss > 0 else float("nan"), "n_configs": int(tau.size)})
+    return out
+
+
 def _modes_in(model: ModalModel, U: dict[str, float]) -> list[int]:
     return [model.names.index(n) for n in U if n in model.names]
 
