@@ -285,6 +285,11 @@ def test_uff_and_mat_export(tmp_path, frf, ident):
     assert back["output_units"] == "in/s^2" and back["input_units"] == "V"
     np.testing.assert_allclose(back["f_hz"], frf.f_hz, rtol=1e-5, atol=1e-6)  # 6 digits: start, step
     np.testing.assert_allclose(back["H"], frf.H1, rtol=1e-9, atol=1e-14)
+    one = tmp_path / "one.uff"  # a file of one record (pyuff hands it back as a dict, not a list)
+    assert write_uff58(one, frf.f_hz, frf.H1[:, :1, :1], output_names=["accel_1"], input_names=["gust_left"]) == 1
+    single = read_uff58(one)
+    assert single["n_records"] == 1 and single["H"].shape == (len(frf.f_hz), 1, 1)
+    np.testing.assert_allclose(single["H"][:, 0, 0], frf.H1[:, 0, 0], rtol=1e-9, atol=1e-14)
 
     mat = tmp_path / "frf_cfg0.mat"
     save_mat(mat, frf.f_hz, frf.H1, coherence=frf.coherence, modes=ident)

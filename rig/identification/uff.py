@@ -83,9 +83,10 @@ def read_uff58(path) -> dict:
     "reference_nodes", "output_units", "input_units", "n_records"}; outputs and inputs are
     ordered by node number."""
     u = pyuff.UFF(str(path))
-    recs = [d for d in u.read_sets() if d.get("type") == 58] if u.get_n_sets() else []
-    if isinstance(recs, dict):
-        recs = [recs]
+    sets = u.read_sets() if u.get_n_sets() else []
+    if isinstance(sets, dict):  # pyuff returns a file of one set as the set itself
+        sets = [sets]
+    recs = [d for d in sets if d.get("type") == 58]
     if not recs:
         raise ValueError(f"{path}: no dataset 58 records")
     rn = sorted({int(d["rsp_node"]) for d in recs})
