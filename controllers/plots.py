@@ -5,19 +5,23 @@ from __future__ import annotations
 from pathlib import Path
 
 import control
-import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from rig.statespace import freqresp, lower_lft
+from rig.plots import _save_atomic
 
-from rig.statespace import freqresp, lower_lft  # noqa: E402
-from rig.plots import _save_atomic  # noqa: E402
+
+def _subplots(*args, figsize, **kw):
+    """A figure on its own Agg canvas (no pyplot, no process-wide backend) and its axes."""
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(*args, **kw)
 
 
 def _save(fig, path: Path) -> None:
     _save_atomic(fig, Path(path))
-    plt.close(fig)
 
 F_HZ = np.logspace(-1, np.log10(200), 800)
 
@@ -25,7 +29,7 @@ F_HZ = np.logspace(-1, np.log10(200), 800)
 def plot_controller_bode(path: Path, design, f_hz=F_HZ) -> Path:
     """Magnitude (N per in/s^2, dB) and phase (deg) of each of the 2 x 4 controller channels."""
     H = freqresp(design.K, 2 * np.pi * f_hz)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, (a1, a2) = _subplots(2, 1, figsize=(8, 6), sharex=True)
     for i in range(H.shape[1]):
         for j in range(H.shape[2]):
             a1.semilogx(f_hz, 20 * np.log10(np.abs(H[:, i, j]) + 1e-300), lw=1, label=f"accel_{j + 1} -> u{i + 1}")
@@ -46,7 +50,7 @@ def plot_closed_loop(path: Path, design, plants: dict, f_hz=F_HZ) -> Path:
     from rig.modal_model import CONTROL_INPUTS, DISTURBANCE_INPUTS
 
     w = 2 * np.pi * f_hz
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = _subplots(figsize=(8, 4.5))
     for label, model in plants.items():
         G = model.ss(DISTURBANCE_INPUTS + CONTROL_INPUTS)
         Gol = freqresp(G, w)[:, :, :2]
@@ -69,7 +73,7 @@ def plot_closed_loop(path: Path, design, plants: dict, f_hz=F_HZ) -> Path:
 
 
 def plot_hankel(path: Path, hsv: dict) -> Path:
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = _subplots(figsize=(6, 4))
     for label, s in hsv.items():
         ax.semilogy(np.arange(1, len(s) + 1), s, "o-", label=label)
     ax.set_xlabel("state index")
@@ -82,7 +86,7 @@ def plot_hankel(path: Path, hsv: dict) -> Path:
 
 
 def plot_mu(path: Path, f_hz: np.ndarray, mus: dict) -> Path:
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = _subplots(figsize=(8, 4.5))
     for label, mu in mus.items():
         ax.semilogx(f_hz, mu, lw=1, label=label)
     ax.axhline(1.0, color="k", lw=0.8, ls=":")
