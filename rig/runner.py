@@ -40,6 +40,7 @@ import bisect
 import contextlib
 import copy
 import math
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Protocol, Union
@@ -320,17 +321,40 @@ def _when(t: float) -> str:
     return f"at t = {t:.4f} s" + (" (during the tare)" if t < 0 else "")
 
 
+_warning_sink = threading.local()  # each thread's list of MuJoCo warnings while it runs
+_warning_lock = threading.Lock()
+_warning_previous: list = []  # the handler found when ours was installed (once per process)
+
+
+def _dispatch_warning(msg) -> None:
+    caught = getattr(_warning_sink, "caught", None)
+    if caught is not None:
+        caught.append(str(msg).strip())
+    elif _warning_previous and _warning_previous[0] is not None:
+        _warning_previous[0](msg)
+
+
+def _install_warning_handler() -> None:
+    """MuJoCo's warning handler is process-global: install one dispatcher, once, that hands each
+    warning to the thread whose run raised it (Dask runs several in one process)."""
+    with _warning_lock:
+        if not _warning_previous:
+            _warning_previous.append(mujoco.get_mju_user_warning())
+            mujoco.set_mju_user_warning(_dispatch_warning)
+
+
 @contextlib.contextmanager
 def _mujoco_warnings():
     """Collect MuJoCo's warnings during a run (for the abort reason) instead of letting them
     print and append to MUJOCO_LOG.TXT in the working directory."""
+    _install_warning_handler()
+    outer = getattr(_warning_sink, "caught", None)
     caught: list[str] = []
-    previous = mujoco.get_mju_user_warning()
-    mujoco.set_mju_user_warning(lambda msg: caught.append(str(msg).strip()))
+    _warning_sink.caught = caught
     try:
         yield caught
     finally:
-        mujoco.set_mju_user_warning(previous)
+        _warning_sink.caught = outer
 
 
 class Rig:

@@ -475,3 +475,31 @@ def test_rerun_shows_the_sandbags(tmp_path):
     entities = set(RrdReader(path).store().schema().entity_paths())
     for g in bags:
         assert f"/rig/visual_geometries/{loaded.model.body(g.bodyid[0]).name}/{g.name}" in entities
+
+
+def test_mujoco_warnings_go_to_the_thread_whose_run_raised_them():
+    # MuJoCo's warning handler is process-global; runs in threads (Dask workers) must each see
+    # only their own warnings, and the handler is installed once, not swapped per run.
+    import threading
+
+    xml = "<mujoco><worldbody><body><joint/><geom size='0.1'/></body></worldbody></mujoco>"
+    m = mujoco.MjModel.from_xml_string(xml)
+    inside, seen = threading.Barrier(2), {}
+
+    def run(name: str, bad: bool):
+        with runner._mujoco_warnings() as caught:
+            inside.wait()  # both runs are collecting at once
+            d = mujoco.MjData(m)
+            if bad:
+                d.qvel[0] = np.nan
+            mujoco.mj_step(m, d)
+            inside.wait()
+        seen[name] = list(caught)
+
+    threads = [threading.Thread(target=run, args=("bad", True)), threading.Thread(target=run, args=("good", False))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert seen["good"] == [] and len(seen["bad"]) == 1 and seen["bad"][0].startswith("Nan, Inf or huge value in QVEL")
+    assert mujoco.get_mju_user_warning() is runner._dispatch_warning
