@@ -10,7 +10,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rig.statespace import freqresp, lower_lft
-from rig.plots import _save_atomic
+from rig.io import save_figure
 
 
 def _subplots(*args, figsize, **kw):
@@ -21,7 +21,7 @@ def _subplots(*args, figsize, **kw):
 
 
 def _save(fig, path: Path) -> None:
-    _save_atomic(fig, Path(path))
+    save_figure(fig, path)
 
 F_HZ = np.logspace(-1, np.log10(200), 800)
 

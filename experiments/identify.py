@@ -151,13 +151,14 @@ from rig.identification.frf import FRF
 from rig.identification.lscf import ModalModel, check_orders, pole_from_modal
 from rig.identification.shapes import UNCLASSIFIED, mac_matrix, realise
 from rig.identification.stabilisation import Diagram, stabilisation
+from rig.daq import SAMPLE_RATE_HZ
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
 from rig.reference import MODE_NAMES
 
 GOLDEN_TABLE = Path(__file__).resolve().parent.parent / "rig" / "data" / "identified_golden.csv"
 
 # ----------------------------------------------------------------------------- the tests
-FS = 500.0
+FS = SAMPLE_RATE_HZ
 INPUTS = ("gust_left", "aileron_left", "gust_right", "aileron_right")  # rig.article.STINGERS order
 STEP_TESTS = ("step_sym", "step_anti")
 PERIOD_SAMPLES = 2048

@@ -190,7 +190,7 @@ def plot_distribution(path: Path, rows, names, band: str) -> Path | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rig.plots import _save_atomic
+    from rig.io import save_figure
 
     data = [(n, np.array([r[3] for r in rows if r[1] == n and r[2] == band and r[3] != ""], dtype=float)) for n in names]
     data = [(n, v) for n, v in data if v.size]
@@ -202,7 +202,7 @@ def plot_distribution(path: Path, rows, names, band: str) -> Path | None:
     ax.set_title(f"Distribution over the draws, {band} Hz")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    _save_atomic(fig, Path(path))
+    save_figure(fig, path)
     plt.close(fig)
     return Path(path)
 

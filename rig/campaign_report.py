@@ -119,7 +119,7 @@ def plot_ranges(path: Path, summaries, loops, configs, sig: str) -> Path | None:
     f_ol, ol = _curves(summaries, OL, sig, configs)
     if not controllers or not ol:
         return None
-    from rig.plots import _save_atomic
+    from rig.io import save_figure
 
     plt, fig, axes = _figure(len(controllers))
     band = (f_ol >= 1.0) & (f_ol <= 40.0)
@@ -140,7 +140,7 @@ def plot_ranges(path: Path, summaries, loops, configs, sig: str) -> Path | None:
         ax.legend(fontsize=8, loc="lower right")
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    _save_atomic(fig, Path(path))
+    save_figure(fig, path)
     plt.close(fig)
     return Path(path)
 
@@ -167,7 +167,7 @@ def plot_change_maps(path: Path, summaries, loops, configs, sig: str) -> Path | 
     maps = [(l, m) for l, m in maps if m is not None]
     if not maps:
         return None
-    from rig.plots import _save_atomic
+    from rig.io import save_figure
 
     plt, fig, axes = _figure(len(maps))
     for ax, (loop, (f, cfgs, pct)) in zip(axes, maps):
@@ -182,7 +182,7 @@ def plot_change_maps(path: Path, summaries, loops, configs, sig: str) -> Path | 
         ax.set_ylabel("configuration")
         fig.colorbar(im, ax=ax, label="% change of dB value")
     fig.tight_layout()
-    _save_atomic(fig, Path(path))
+    save_figure(fig, path)
     plt.close(fig)
     return Path(path)
 

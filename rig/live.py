@@ -18,7 +18,7 @@ Entity layout (lengths in m, world frame: x forward, y left, z up), one timeline
 
 from __future__ import annotations
 
-import os
+import contextlib
 from pathlib import Path
 
 import mujoco
@@ -28,6 +28,7 @@ import rerun.blueprint as rrb
 from rerun_loader_mjcf import MJCFLogger, MJCFRecorder
 
 from rig.article import ACCELEROMETERS, STINGERS, ArticleModel
+from rig.io import atomic_path
 from rig.runner import Run
 
 TIMELINE = "daq_time"
@@ -131,27 +132,17 @@ def record_run(article: ArticleModel, run: Run, path: str | Path | None = None, 
     if path is None and not spawn:
         raise ValueError("record_run: give a path, spawn=True, or both")
     rec = rr.RecordingStream(name)
-    tmp = None
-    if path is not None:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        if tmp is not None and spawn:
-            rec.spawn(port=port, connect=False)  # start a viewer; the stream goes to it and to the file
-            rec.set_sinks(rr.FileSink(tmp), rr.GrpcSink(f"rerun+http://127.0.0.1:{port}/proxy"), default_blueprint=blueprint())
-        elif tmp is not None:
-            rec.save(tmp, default_blueprint=blueprint())
-        else:
-            rec.spawn(port=port, default_blueprint=blueprint())
-        log_run(rec, article, run)
-        rec.flush()
-        rec.disconnect()
-        if tmp is not None:
-            os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        if tmp is not None:
-            tmp.unlink(missing_ok=True)
-        raise
-    return path
+    with (atomic_path(path, create=False) if path is not None else contextlib.nullcontext()) as tmp:
+        try:
+            if tmp is not None and spawn:
+                rec.spawn(port=port, connect=False)  # start a viewer; the stream goes to it and to the file
+                rec.set_sinks(rr.FileSink(tmp), rr.GrpcSink(f"rerun+http://127.0.0.1:{port}/proxy"), default_blueprint=blueprint())
+            elif tmp is not None:
+                rec.save(tmp, default_blueprint=blueprint())
+            else:
+                rec.spawn(port=port, default_blueprint=blueprint())
+            log_run(rec, article, run)
+            rec.flush()
+        finally:
+            rec.disconnect()
+    return None if path is None else Path(path)

@@ -28,10 +28,10 @@ import control
 import mujoco
 import numpy as np
 
+from rig.accelerometers import IN_PER_M
 from rig.article import ACCELEROMETERS, STINGERS, ArticleModel
 from rig.reference import MODE_NAMES, damping_ratios, fe_frequencies_hz
 
-IN_PER_M = 1 / 0.0254
 CONTROL_INPUTS = ("aileron_left", "aileron_right")
 DISTURBANCE_INPUTS = ("gust_left", "gust_right")
 SOURCES = ("analytic", "identified", "fe-thesis")

@@ -8,7 +8,6 @@ primitives, each placed by its world pose (body pose composed with the geom's of
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import mujoco
@@ -18,6 +17,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+from rig.io import save_figure
 
 from rig.article import ACCELEROMETERS, ArticleModel
 from rig.modal import Modes, site_vertical_jacobian
@@ -104,19 +105,7 @@ def _finish(fig, ax, points: np.ndarray, path: Path, handles) -> None:
     ax.set_zlim(lo[2] - pad, hi[2] + pad)
     ax.set_box_aspect(hi - lo + 2 * pad, zoom=1.35)  # true proportions
     ax.legend(handles=handles, loc="upper left", fontsize=8)
-    _save_atomic(fig, path)
-
-
-def _save_atomic(fig: Figure, path: Path) -> None:
-    """Write the PNG under a temporary name in the same folder, then rename it into place."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        fig.savefig(tmp, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    save_figure(fig, path)
 
 
 def plot_mode_shapes(article: ArticleModel, modes: Modes, out_dir, names=MODE_NAMES,

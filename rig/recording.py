@@ -15,7 +15,6 @@ Timeline ``mode_frame`` (sequence): the modes play one after another, ``cycles``
 
 from __future__ import annotations
 
-import os
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable, Iterator
@@ -26,6 +25,7 @@ import rerun.blueprint as rrb
 from rerun_loader_mjcf import MJCFLogger, MJCFRecorder
 
 from rig.article import ACCELEROMETERS, ArticleModel
+from rig.io import atomic_path
 from rig.modal import Modes
 from rig.plots import mode_scale, poses
 from rig.reference import MODE_NAMES
@@ -57,22 +57,16 @@ def rrd_file(path, application_id: str, default_blueprint: rrb.Blueprint | None 
 
     Log time and ticks are off: the recordings' timelines are the ones the caller sets.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    rec = rr.RecordingStream(application_id)
-    rec.save(tmp, default_blueprint=default_blueprint)
-    try:
-        rec.set_log_tick_enabled(False)
-        rec.set_log_time_enabled(False)
-        yield rec
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        tmp.unlink(missing_ok=True)
-        raise
+    with atomic_path(path, create=False) as tmp:
+        rec = rr.RecordingStream(application_id)
+        rec.save(tmp, default_blueprint=default_blueprint)
+        try:
+            rec.set_log_tick_enabled(False)
+            rec.set_log_time_enabled(False)
+            yield rec
+            rec.flush()
+        finally:
+            rec.disconnect()
 
 
 def log_article(rec: rr.RecordingStream, article: ArticleModel) -> MJCFRecorder:

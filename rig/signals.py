@@ -19,7 +19,9 @@ from typing import Callable
 
 import numpy as np
 
-RATE_HZ = 500.0  # the DAQ's sample rate (NI PCI-6229 under Simulink Real-Time)
+from rig.daq import SAMPLE_RATE_HZ
+
+RATE_HZ = SAMPLE_RATE_HZ  # the DAQ's sample rate (NI PCI-6229 under Simulink Real-Time)
 INPUTS = ("1", "2", "both")
 
 

@@ -29,3 +29,20 @@ def test_unknown_configuration_is_refused(tmp_path, capsys):
 def test_unknown_command(capsys):
     assert cli.main(["fly"]) == 2
     assert "unknown command 'fly'" in capsys.readouterr().err
+
+
+def test_atomic_writer_leaves_nothing_on_failure_and_can_sync(tmp_path):
+    from rig.io import atomic_path, atomic_write_text
+
+    target = tmp_path / "out.txt"
+    with pytest.raises(RuntimeError):
+        with atomic_path(target) as tmp:
+            tmp.write_text("half")
+            raise RuntimeError("interrupted")
+    assert list(tmp_path.iterdir()) == []  # neither the target nor the temporary name
+    with atomic_path(target, create=False) as tmp:
+        assert not tmp.exists()  # for writers that must create the file themselves
+        tmp.write_text("made")
+    assert target.read_text() == "made"
+    atomic_write_text(target, "synced", fsync=True)
+    assert target.read_text() == "synced" and [p.name for p in tmp_path.iterdir()] == ["out.txt"]

@@ -13,9 +13,6 @@ volts). Files are written atomically: a temporary name in the same folder, then 
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
 from typing import Sequence
 
 import numpy as np
@@ -25,15 +22,6 @@ import scipy.io
 from rig.io import atomic_path
 
 FORCE_UNITS = ("N", "lbf")
-
-
-def _tmp_beside(path: Path) -> Path:
-    """A fresh, non-existent name beside ``path`` (pyuff must create the file itself)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    os.close(fd)
-    os.unlink(tmp)
-    return Path(tmp)
 
 
 def write_uff58(path, f_hz, H, *, output_units: str = "in/s^2", input_units: str = "V",
@@ -67,14 +55,8 @@ def write_uff58(path, f_hz, H, *, output_units: str = "in/s^2", input_units: str
                 ordinate_spec_data_type=12, ordinate_len_unit_exp=1, ordinate_axis_units_lab=output_units[:20],
                 orddenom_spec_data_type=13 if force else 1, orddenom_force_unit_exp=1 if force else 0,
                 orddenom_axis_units_lab=input_units[:20], data=H[:, o, i].copy(), x=f.copy()))
-    path = Path(path)
-    tmp = _tmp_beside(path)
-    try:
+    with atomic_path(path, create=False) as tmp:  # pyuff must create the file itself
         pyuff.UFF(str(tmp)).write_sets(sets, mode="overwrite")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
     return len(sets)
 
 
