@@ -46,3 +46,25 @@ def test_atomic_writer_leaves_nothing_on_failure_and_can_sync(tmp_path):
     assert target.read_text() == "made"
     atomic_write_text(target, "synced", fsync=True)
     assert target.read_text() == "synced" and [p.name for p in tmp_path.iterdir()] == ["out.txt"]
+
+
+def test_models_are_found_from_any_folder(tmp_path):
+    # rig.paths: $IRONBIRD_MODELS first, then the checkout's models/, then the installed copy.
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    from rig import paths
+
+    assert paths.MODEL_DIR == paths.ROOT / "models" / "ironbird"  # a checkout uses its own
+    mine = tmp_path / "my_models"
+    shutil.copytree(paths.MODEL_DIR, mine / "ironbird")
+    env = dict(os.environ, IRONBIRD_MODELS=str(mine))
+    out = subprocess.run([sys.executable, "-c", "import rig.paths as p; print(p.DEFAULT_PARAMETERS)"], cwd=tmp_path,
+                         env=env, capture_output=True, text=True, check=True).stdout.strip()
+    assert out == str(mine / "ironbird" / "parameters.toml")
+    res = subprocess.run([sys.executable, "-m", "rig.cli", "modal-survey", "--config", "0", "--out", "s", "--rerun", "off",
+                          "--plots", "off"], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "s" / "modal_survey.csv").is_file()
