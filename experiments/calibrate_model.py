@@ -85,7 +85,9 @@ def main(argv: list[str] | None = None) -> int:
                 fitted, res = fut.result()
                 tqdm.write(f"cfg{cid}: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
                 configs[cid] = fitted
-                atomic_write_text(args.configurations, configurations.to_toml(configs))
+                text = configurations.to_toml(configs)
+                configurations.loads_all(prm, text, args.configurations)  # validated before it replaces the file
+                atomic_write_text(args.configurations, text)
     regenerate_outputs(prm, configurations.load_all(prm, args.configurations), args.parameters)
     return 0
 

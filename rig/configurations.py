@@ -97,9 +97,16 @@ def load_all(params: Parameters, path: str | Path = DEFAULT_CONFIGURATIONS) -> d
     """Read and validate the configuration file; returns {id: Configuration}."""
     path = Path(path)
     try:
-        raw = tomllib.loads(path.read_text())
+        text = path.read_text()
     except FileNotFoundError:
         raise ConfigurationError(f"configuration file not found: {path}") from None
+    return loads_all(params, text, path)
+
+
+def loads_all(params: Parameters, text: str, path: str | Path = "<memory>") -> dict[int, Configuration]:
+    """``load_all`` of a configuration file's text; ``path`` names it in the errors."""
+    try:
+        raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigurationError(f"{path}: malformed TOML: {exc}") from None
     out: dict[int, Configuration] = {}

@@ -10,7 +10,6 @@ Values are SI. ``status`` says where a value comes from (assumed, derived, calib
 from __future__ import annotations
 
 import math
-import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -106,9 +105,16 @@ def load(path: str | Path = DEFAULT_PARAMETERS) -> Parameters:
     """Read and validate a parameter file; raises ParameterError naming the bad entry."""
     path = Path(path)
     try:
-        raw = tomllib.loads(path.read_text())
+        text = path.read_text()
     except FileNotFoundError:
         raise ParameterError(f"parameter file not found: {path}") from None
+    return loads(text, path)
+
+
+def loads(text: str, path: str | Path = "<memory>") -> Parameters:
+    """``load`` of a parameter file's text; ``path`` names it in the errors."""
+    try:
+        raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{path}: malformed TOML: {exc}") from None
     entries: dict[str, dict[str, Entry]] = {}
@@ -179,28 +185,20 @@ def validate(params: Parameters) -> None:
         raise ParameterError(f"{params.source}: [wing] tip_chord = {w['tip_chord']!r} m exceeds the root chord")
 
 
-_LINE = re.compile(r"^(?P<key>\w+)\s*=\s*\{\s*value\s*=\s*(?P<value>[^,]+),(?P<rest>.*)$")
-
-
 def write_values(path: str | Path, updates: dict[tuple[str, str], float]) -> None:
-    """Rewrite the given entries' values in place (comments and layout kept), atomically."""
+    """Rewrite the given entries' values in place (comments, notes and layout kept: tomlkit),
+    validated before the file is replaced, atomically."""
+    import tomlkit
+
     from rig.io import atomic_write_text
 
     path = Path(path)
-    lines = path.read_text().splitlines()
-    section, seen = None, set()
-    for i, line in enumerate(lines):
-        head = re.match(r"^\[(\w+)\]", line)
-        if head:
-            section = head.group(1)
-            continue
-        m = _LINE.match(line)
-        if m and (section, m.group("key")) in updates:
-            value = updates[(section, m.group("key"))]
-            lines[i] = f"{m.group('key')} = {{ value = {value:.6g},{m.group('rest')}"
-            seen.add((section, m.group("key")))
-    missing = set(updates) - seen
+    doc = tomlkit.parse(path.read_text())
+    missing = [(s, k) for s, k in updates if s not in doc or k not in doc[s]]
     if missing:
         raise ParameterError(f"{path}: entries not found for update: {sorted(missing)}")
-    atomic_write_text(path, "\n".join(lines) + "\n")
-    load(path)  # the rewritten file must still validate
+    for (section, key), value in updates.items():
+        doc[section][key]["value"] = float(f"{value:.6g}")
+    text = tomlkit.dumps(doc)
+    loads(text, path)  # the new file must validate before it replaces the old one
+    atomic_write_text(path, text)

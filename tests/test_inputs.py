@@ -49,7 +49,15 @@ def test_write_values_rewrites_in_place(tmp_path):
     shutil.copy(DEFAULT_PARAMETERS, path)
     params.write_values(path, {("wing", "tip_pod_mass"): 0.123})
     assert params.load(path)["wing"]["tip_pod_mass"] == pytest.approx(0.123)
-    assert DEFAULT_PARAMETERS.read_text().count("\n") == path.read_text().count("\n")
+    old, new = DEFAULT_PARAMETERS.read_text().splitlines(), path.read_text().splitlines()
+    changed = [(a, b) for a, b in zip(old, new) if a != b]
+    assert len(old) == len(new) and len(changed) == 1  # comments, notes and every other line kept
+    assert changed[0][1].startswith("tip_pod_mass = { value = 0.123, unit = ")
+    # A value the model cannot use is refused before the file is touched.
+    before = path.read_text()
+    with pytest.raises(params.ParameterError, match=r"\[wing\] semi_span = -1.0: must be positive"):
+        params.write_values(path, {("wing", "semi_span"): -1.0})
+    assert path.read_text() == before and [p.name for p in tmp_path.iterdir()] == ["parameters.toml"]
 
 
 def test_all_configurations_load_with_moments(prm, configs):
