@@ -731,6 +731,20 @@ def score_rows(ident: Identification, true: dict) -> list[tuple]:
 
 
 # ----------------------------------------------------------------------------- outputs per configuration
+def _node_positions(config: int, parameters, configurations_file) -> dict[int, np.ndarray]:
+    """The UFF nodes at the article's rest: accelerometers 1-4, stinger attachments 101-104 (m)."""
+    from rig import configurations, params
+    from rig.article import ACCELEROMETERS
+    from rig.build import build_article
+
+    prm = params.load(parameters)
+    article = build_article(prm, configurations.get(configurations.load_all(prm, configurations_file), config))
+    data = article.make_data()
+    nodes = {k + 1: data.site(a).xpos.copy() for k, a in enumerate(ACCELEROMETERS)}
+    nodes.update({101 + k: data.site(f"{s}_attach").xpos.copy() for k, s in enumerate(INPUTS)})
+    return nodes
+
+
 def _write_config_outputs(out: Path, ident: Identification, rerun: bool, parameters, configurations_file) -> list[Path]:
     from rig.identification.plots import plot_frf
     from rig.identification.stabilisation import plot_stabilisation
@@ -743,7 +757,8 @@ def _write_config_outputs(out: Path, ident: Identification, rerun: bool, paramet
     write_uff58(p, frf.f_hz, frf.H1, output_units="in/s^2", input_units="V",
                 output_names=["accel_1", "accel_2", "accel_3", "accel_4"], input_names=list(INPUTS),
                 response_nodes=[1, 2, 3, 4], reference_nodes=[101, 102, 103, 104],
-                description=f"Iron Bird virtual rig, configuration {c}, H1, chirp one input at a time")
+                description=f"Iron Bird virtual rig, configuration {c}, H1, chirp one input at a time",
+                node_coordinates_m=_node_positions(c, parameters, configurations_file))
     written.append(p)
 
     class _Modes:  # what save_mat reads: the table-classified physical modes with the full model's residues

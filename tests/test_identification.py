@@ -279,14 +279,26 @@ def test_uff_and_mat_export(tmp_path, frf, ident):
                     input_names=["gust_left", "gust_right"], description="synthetic nominal")
     assert n == 8 and sorted(p.name for p in tmp_path.iterdir()) == ["frf_cfg0.uff"]  # no temp left
     uff = pyuff.UFF(str(path))
-    assert uff.get_n_sets() == 8 and set(uff.get_set_types()) == {58}
+    assert uff.get_n_sets() == 9 and list(uff.get_set_types()) == [164] + [58] * 8  # the units first
     back = read_uff58(path)
+    assert back["units_code"] == 7 and back["nodes_m"] == {}  # inches (in/s^2 outputs), no geometry given
     assert back["n_records"] == 8 and back["H"].shape == frf.H1.shape
     assert back["output_units"] == "in/s^2" and back["input_units"] == "V"
     np.testing.assert_allclose(back["f_hz"], frf.f_hz, rtol=1e-5, atol=1e-6)  # 6 digits: start, step
     np.testing.assert_allclose(back["H"], frf.H1, rtol=1e-9, atol=1e-14)
-    one = tmp_path / "one.uff"  # a file of one record (pyuff hands it back as a dict, not a list)
-    assert write_uff58(one, frf.f_hz, frf.H1[:, :1, :1], output_names=["accel_1"], input_names=["gust_left"]) == 1
+    # With the nodes' positions: a dataset 15, read back in metres.
+    where = {1: (0.1, 0.9, 1.2), 2: (-0.2, 0.9, 1.2), 3: (0.1, -0.9, 1.2), 4: (-0.2, -0.9, 1.2), 101: (0.0, 0.5, 1.2),
+             102: (0.0, -0.5, 1.2)}
+    geo = tmp_path / "geo.uff"
+    write_uff58(geo, frf.f_hz, frf.H1, node_coordinates_m=where)
+    assert list(pyuff.UFF(str(geo)).get_set_types()) == [164, 15] + [58] * 8
+    for n, xyz in read_uff58(geo)["nodes_m"].items():
+        np.testing.assert_allclose(xyz, where[n], atol=1e-6)
+    with pytest.raises(ValueError, match=r"lacks nodes \[102\]"):
+        write_uff58(tmp_path / "bad.uff", frf.f_hz, frf.H1, node_coordinates_m={k: v for k, v in where.items() if k != 102})
+    one = tmp_path / "one.uff"  # a file of one set, a 58 (pyuff hands it back as a dict, not a list)
+    pyuff.UFF(str(one)).write_sets([s for s in pyuff.UFF(str(path)).read_sets() if s["type"] == 58][:1], mode="overwrite")
+    assert pyuff.UFF(str(one)).get_n_sets() == 1
     single = read_uff58(one)
     assert single["n_records"] == 1 and single["H"].shape == (len(frf.f_hz), 1, 1)
     np.testing.assert_allclose(single["H"][:, 0, 0], frf.H1[:, 0, 0], rtol=1e-9, atol=1e-14)

@@ -27,8 +27,14 @@ FORCE_UNITS = ("N", "lbf")
 def write_uff58(path, f_hz, H, *, output_units: str = "in/s^2", input_units: str = "V",
                 output_names: Sequence[str] | None = None, input_names: Sequence[str] | None = None,
                 response_nodes: Sequence[int] | None = None, reference_nodes: Sequence[int] | None = None,
-                description: str = "") -> int:
-    """Write H (nf, no, ni) on f_hz (nf,) Hz as no * ni dataset-58 records; returns the count."""
+                description: str = "", node_coordinates_m: dict[int, Sequence[float]] | None = None) -> int:
+    """Write H (nf, no, ni) on f_hz (nf,) Hz as no * ni dataset-58 records; returns the count of 58s.
+
+    Before them: a dataset 164 (the units: inches and pounds-force when the outputs are in in/s^2,
+    SI otherwise, with the factors to SI) and, given ``node_coordinates_m`` {node: (x, y, z) m},
+    a dataset 15 with the response and reference nodes' positions (written in the 164's length
+    unit), so other modal tools show labelled FRFs on a geometry.
+    """
     f = np.asarray(f_hz, dtype=float)
     H = np.asarray(H, dtype=complex)
     if H.ndim != 3 or H.shape[0] != f.size:
@@ -55,15 +61,28 @@ def write_uff58(path, f_hz, H, *, output_units: str = "in/s^2", input_units: str
                 ordinate_spec_data_type=12, ordinate_len_unit_exp=1, ordinate_axis_units_lab=output_units[:20],
                 orddenom_spec_data_type=13 if force else 1, orddenom_force_unit_exp=1 if force else 0,
                 orddenom_axis_units_lab=input_units[:20], data=H[:, o, i].copy(), x=f.copy()))
+    inch = output_units.startswith("in")
+    length = 0.0254 if inch else 1.0  # 164's factors: file unit -> SI
+    head = [pyuff.prepare_164(units_code=7 if inch else 1, units_description="IN: inch, lbf, s" if inch else "SI: m, N, s",
+                              temp_mode=2, length=length, force=4.4482216 if inch else 1.0, temp=1.0, temp_offset=273.15)]
+    if node_coordinates_m:
+        nodes = sorted(int(n) for n in node_coordinates_m)
+        missing = sorted((set(rnodes) | set(qnodes)) - set(nodes))
+        if missing:
+            raise ValueError(f"node_coordinates_m lacks nodes {missing} of the FRF")
+        xyz = np.array([node_coordinates_m[n] for n in nodes], dtype=float) / length
+        head.append(pyuff.prepare_15(node_nums=nodes, def_cs=[0] * len(nodes), disp_cs=[0] * len(nodes),
+                                     color=[1] * len(nodes), x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2]))
     with atomic_path(path, create=False) as tmp:  # pyuff must create the file itself
-        pyuff.UFF(str(tmp)).write_sets(sets, mode="overwrite")
+        pyuff.UFF(str(tmp)).write_sets(head + sets, mode="overwrite")
     return len(sets)
 
 
 def read_uff58(path) -> dict:
     """Read the dataset-58 records back: {"f_hz" (nf,), "H" (nf, no, ni), "response_nodes",
-    "reference_nodes", "output_units", "input_units", "n_records"}; outputs and inputs are
-    ordered by node number."""
+    "reference_nodes", "output_units", "input_units", "n_records", "units_code" (dataset 164's,
+    None without one), "nodes_m" ({node: (x, y, z) m} from a dataset 15, empty without one)};
+    outputs and inputs are ordered by node number."""
     u = pyuff.UFF(str(path))
     sets = u.read_sets() if u.get_n_sets() else []
     if isinstance(sets, dict):  # pyuff returns a file of one set as the set itself
@@ -77,9 +96,16 @@ def read_uff58(path) -> dict:
     H = np.full((f.size, len(rn), len(qn)), np.nan, dtype=complex)
     for d in recs:
         H[:, rn.index(int(d["rsp_node"])), qn.index(int(d["ref_node"]))] = d["data"]
+    units = next((d for d in sets if d.get("type") == 164), None)
+    length = float(units["length"]) if units is not None else 1.0
+    nodes = {}
+    for d in (d for d in sets if d.get("type") in (15, 2411)):
+        for n, x, y, z in zip(np.atleast_1d(d["node_nums"]), np.atleast_1d(d["x"]), np.atleast_1d(d["y"]), np.atleast_1d(d["z"])):
+            nodes[int(n)] = (float(x) * length, float(y) * length, float(z) * length)
     return {"f_hz": f, "H": H, "response_nodes": rn, "reference_nodes": qn,
             "output_units": recs[0].get("ordinate_axis_units_lab", "").strip(),
-            "input_units": recs[0].get("orddenom_axis_units_lab", "").strip(), "n_records": len(recs)}
+            "input_units": recs[0].get("orddenom_axis_units_lab", "").strip(), "n_records": len(recs),
+            "units_code": None if units is None else int(units["units_code"]), "nodes_m": nodes}
 
 
 def save_mat(path, f_hz, H, *, coherence=None, modes=None, output_units: str = "in/s^2",
