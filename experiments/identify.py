@@ -103,7 +103,7 @@ Outputs (all written atomically):
   periods, jobs and CPU count they ran on (the speed benchmark's figures);
 - DIR/uncertainty_coefficients.csv and DIR/frequency_vs_moment.png (with three or more
   configurations, see ``uncertainty_coefficients``);
-- per configuration DIR/frf_cfg<N>.uff (dataset 58, 16 FRFs), DIR/frf_cfg<N>.mat,
+- per configuration DIR/frf_cfg<N>.uff (dataset 164 units, 15 nodes, 58: 16 FRFs), DIR/frf_cfg<N>.mat,
   DIR/frf_cfg<N>.png (FRF magnitude / phase with the fitted model, coherence),
   DIR/stabilisation_cfg<N>_sym.png and _anti.png (the diagrams with the picks), and with
   ``--rerun save`` DIR/identify_cfg<N>.rrd (FRFs, stabilisation diagrams, identified shapes
