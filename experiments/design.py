@@ -65,13 +65,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def load_models(source: str, identified: Path | None, parameters, configurations_file, config: int = 0):
     """(design model with six modes, the rig's full model, the article) for ``config``."""
-    from rig import configurations, modal, modal_model, params
-    from rig.build import build_article
+    from rig import modal, modal_model
+    from rig.build import article_from_files
 
     if source == "identified" and identified is None:
         raise ModelError("--model-source identified needs --identified DIR (the output folder of `ironbird identify`)")
-    prm = params.load(parameters)
-    article = build_article(prm, configurations.get(configurations.load_all(prm, configurations_file), config), source=str(configurations_file))
+    article = article_from_files(config, parameters, configurations_file)
     modes = modal.normal_modes(article.model, article.qpos_eq)
     full = modal_model.rig_model(article, modes)
     if source == "analytic":

@@ -264,12 +264,9 @@ def run_seed(seed: int, config: int, index: int) -> int:
 
 @lru_cache(maxsize=2)
 def _article(config_id: int, parameters: str, configurations_file: str):
-    from rig import configurations, params
-    from rig.build import build_article
+    from rig.build import article_from_files
 
-    prm = params.load(parameters)
-    return build_article(prm, configurations.get(configurations.load_all(prm, configurations_file), config_id),
-                         source=configurations_file)
+    return article_from_files(config_id, parameters, configurations_file)
 
 
 def run_test(task: tuple) -> tuple:
@@ -733,13 +730,9 @@ def score_rows(ident: Identification, true: dict) -> list[tuple]:
 # ----------------------------------------------------------------------------- outputs per configuration
 def _node_positions(config: int, parameters, configurations_file) -> dict[int, np.ndarray]:
     """The UFF nodes at the article's rest: accelerometers 1-4, stinger attachments 101-104 (m)."""
-    from rig import configurations, params
     from rig.article import ACCELEROMETERS
-    from rig.build import build_article
 
-    prm = params.load(parameters)
-    article = build_article(prm, configurations.get(configurations.load_all(prm, configurations_file), config))
-    data = article.make_data()
+    data = _article(config, str(parameters), str(configurations_file)).make_data()
     nodes = {k + 1: data.site(a).xpos.copy() for k, a in enumerate(ACCELEROMETERS)}
     nodes.update({101 + k: data.site(f"{s}_attach").xpos.copy() for k, s in enumerate(INPUTS)})
     return nodes

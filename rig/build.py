@@ -153,6 +153,17 @@ def check_step_stability(modes: modal.Modes, timestep: float) -> None:
             f"shorten [simulation] timestep or coarsen the discretisation")
 
 
+def article_from_files(config_id: int, parameters=None, configurations=None) -> ArticleModel:
+    """The article in configuration ``config_id``, from a parameter and a configuration file
+    (default: the models' own, ``rig.paths``), validated, settled, aligned and damped."""
+    from rig import configurations as cf, params as pm
+    from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS
+
+    prm = pm.load(parameters or DEFAULT_PARAMETERS)
+    path = configurations or DEFAULT_CONFIGURATIONS
+    return build_article(prm, cf.get(cf.load_all(prm, path), config_id), source=str(path))
+
+
 def build_article(params: Parameters, config: Configuration, wing_segments: int | None = None,
                   damping: bool = True, source: str = "<memory>") -> ArticleModel:
     """The article in ``config``, settled, aligned and damped, ready to simulate."""

@@ -29,6 +29,7 @@ from scipy.signal import cont2discrete, lfilter
 
 from experiments import identify as ident
 from rig.identification import mac
+from rig.identification.uff import read_uff58
 from rig.reference import MODE_NAMES
 
 FS = ident.FS
@@ -253,7 +254,10 @@ def test_outputs_written(campaign):
         assert len(list(csv.DictReader(fh))) == 6 * len(DEFAULT_CONFIGS)
     for c in DEFAULT_CONFIGS:
         uff = pyuff.UFF(str(out / f"frf_cfg{c}.uff"))
-        assert uff.get_n_sets() == 16 and set(uff.get_set_types()) == {58}
+        assert list(uff.get_set_types()) == [164, 15] + [58] * 16  # units, the nodes, the 16 FRFs
+        nodes = read_uff58(out / f"frf_cfg{c}.uff")["nodes_m"]
+        assert sorted(nodes) == [1, 2, 3, 4, 101, 102, 103, 104]
+        assert nodes[1][1] > 0.5 > -0.5 > nodes[3][1]  # accelerometer 1 on the left wing tip, 3 on the right
         mat = scipy.io.loadmat(out / f"frf_cfg{c}.mat")
         assert mat["H"].shape[1:] == (4, 4) and mat["residues"].shape[1:] == (4, 4)
         for png in (f"frf_cfg{c}.png", *(f"stabilisation_cfg{c}_{h}.png" for h in result["per_config"][c]["fits"])):
