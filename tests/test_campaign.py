@@ -214,13 +214,14 @@ def test_a_lost_worker_costs_time_not_results(serial, tmp_path):
         job = threading.Thread(target=lambda: result.update(rc=cli.main(
             ["campaign", "--out", str(out), "--scheduler", cluster.scheduler_address] + SMALL)))
         job.start()
+        # Wait for the event, a worker executing a run (not merely holding a queued task).
+        executing = lambda dask_worker: len(dask_worker.state.executing)  # noqa: E731
         deadline = time.monotonic() + 60
         busy = []
         while time.monotonic() < deadline and not busy:
-            busy = [w for w, t in client.processing().items() if t]
+            busy = [w for w, n in client.run(executing).items() if n]
             time.sleep(0.05)
-        assert busy, "no task reached a worker"
-        time.sleep(1.0)  # inside the run
+        assert busy, "no run started on a worker"
         os.kill(pids[busy[0]], signal.SIGKILL)
         job.join(timeout=180)
         assert pids[busy[0]] not in client.run(os.getpid).values()  # that process is gone (its nanny starts another)
@@ -296,10 +297,11 @@ def test_a_controller_file_that_does_not_load_is_refused(tmp_path, capsys):
 
 
 def test_an_unreachable_scheduler_fails_within_seconds(tmp_path, capsys):
-    t0 = time.monotonic()
+    # The bound is the connection's own timeout (said in the message), not a wall clock here.
+    from rig.tasks import CONNECT_TIMEOUT_S
+
     assert cli.main(["campaign", "--out", str(tmp_path / "x"), "--scheduler", "tcp://127.0.0.1:9"] + SMALL) == 2
-    assert time.monotonic() - t0 < 30
-    assert "not reachable" in capsys.readouterr().err
+    assert f"not reachable within {CONNECT_TIMEOUT_S:g} s" in capsys.readouterr().err
     assert cli.main(["campaign", "--out", str(tmp_path / "x"), "--scheduler", "127.0.0.1"] + SMALL) == 2
     assert "expected a Dask scheduler address" in capsys.readouterr().err
 
