@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 from scipy import signal as sps
 
+from checks import check_png, rrd_entity_paths
+
 from rig import campaign, cli, configurations, disturbance_gain, signals
 
 SMALL = ["--configs", "0", "--signals", "white-noise", "--controllers", "LQGF", "--duration", "5", "--plots", "off"]
@@ -270,7 +272,11 @@ def test_rerun_recordings_on_request(tmp_path):
     assert cli.main(["campaign", "--out", str(out), "--workers", "1", "--configs", "0", "--signals", "white-noise",
                      "--controllers", "none", "--duration", "5", "--plots", "off", "--rerun", "save"]) == 0
     (rrd,) = (out / "runs").glob("*.rrd")
-    assert rrd.stat().st_size > 10_000 and rrd.stem == next((out / "runs").glob("*.h5")).stem
+    assert rrd.stem == next((out / "runs").glob("*.h5")).stem
+    paths = rrd_entity_paths(rrd)  # the article and the signals, read with Rerun's own reader
+    expected = {f"/rig/sensors/accel/{i}" for i in range(1, 5)} | {"/rig/drive/gust_left", "/rig/drive/gust_right",
+                                                                   "/rig/bodies/wing_left_10", "/rig/bodies/wing_right_10"}
+    assert expected <= paths, sorted(expected - paths)
 
 
 # ---------------------------------------------------------------- bad input
@@ -354,7 +360,8 @@ def test_full_campaign(tmp_path):
     assert all(r["status"] == "ok" or r["status"].startswith("aborted: ") for r in rows)
     assert len(list((out / "runs").glob("*.h5"))) == 168
     for sig in campaign.SIGNALS:
-        assert (out / f"range_{sig}.png").exists() and (out / f"change_{sig}.png").exists()
+        check_png(out / f"range_{sig}.png")
+        check_png(out / f"change_{sig}.png")
     # The thesis's hardware record (72 runs, every one completed on the article): on the rig all
     # complete but LQ and LQF on the nominal configuration, unstable in the out-of-table second
     # torsion pair (docs/closed_loop_fidelity.md); the report names each one's frequency and cause.

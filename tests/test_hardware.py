@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from checks import check_png
 from rig import cli
 from rig.accelerometers import G, IN_PER_M, ADXL203Bank, AccelCalibration, static_calibration, tare
 from rig.actuators import NOMINAL, SPREAD, ActuatorCalibration, DriveChain, apply_stiction, make_units
@@ -179,8 +180,11 @@ def test_stand_csv_and_files(stand_out):
     assert len(rows) == 10 * 8 * 4
     assert {r["actuator"] for r in rows} == set(STINGERS)
     assert sorted({float(r["frequency_hz"]) for r in rows}) == [0, 1, 5, 10, 50, 75, 100, 200]
-    for name in ("actuator_lookup.json", "actuator_calibration.png", "actuator_lookup.png", "actuator_r2.png"):
-        assert (out / name).stat().st_size > 0
+    for name in ("actuator_calibration.png", "actuator_lookup.png", "actuator_r2.png"):
+        check_png(out / name, min_width=400, min_height=300)
+    lookup = ActuatorCalibration.load(out / "actuator_lookup.json")  # the lookup the loop would use
+    assert tuple(lookup.names) == STINGERS and np.all(np.diff(lookup.volts) > 0)
+    assert np.all(np.diff(np.asarray(lookup.forces_n), axis=1) > 0)  # more volts, more force, every unit
     assert not list(out.glob("*.partial"))
     committed = mujoco.MjModel.from_xml_path(str(STAND_XML))  # the exported scene loads in stock MuJoCo
     built = build_stand_spec().compile()  # ... and is the scene the stand runs (write_stand_xml regenerates it)

@@ -15,6 +15,7 @@ import pytest
 import scipy.io
 from scipy.signal import bilinear, cont2discrete, freqz, lfilter, lti, step
 
+from checks import check_png
 from rig.identification import FIT_BAND_HZ, IdentificationError, identify, mac_matrix
 from rig.identification.damping import step_damping
 from rig.identification.frf import compensate_single_pole, estimate_frf, estimate_frf_records
@@ -317,4 +318,4 @@ def test_plots_are_written(tmp_path, frf, ident):
     plot_frf(frfp, frf.f_hz, frf.H1, model_H=ident.model.frf(frf.f_hz), coherence=frf.coherence,
              units="(V/V)", input_names=["gust_left", "gust_right"], band_hz=FIT_BAND_HZ)
     for p in (stab, frfp):
-        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000
+        check_png(p)

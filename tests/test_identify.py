@@ -27,6 +27,7 @@ import pytest
 import scipy.io
 from scipy.signal import cont2discrete, lfilter
 
+from checks import check_png
 from experiments import identify as ident
 from rig.identification import mac
 from rig.identification.uff import read_uff58
@@ -263,7 +264,8 @@ def test_outputs_written(campaign):
         for png in (f"frf_cfg{c}.png", *(f"stabilisation_cfg{c}_{h}.png" for h in result["per_config"][c]["fits"])):
             assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
         assert len(list((out / "records").glob(f"cfg{c}_*.h5"))) == 6
-    assert (out / "uncertainty_coefficients.csv").exists() and (out / "frequency_vs_moment.png").exists()
+    assert (out / "uncertainty_coefficients.csv").exists()
+    check_png(out / "frequency_vs_moment.png", min_width=400, min_height=300)
     with open(out / "timing.csv", newline="") as fh:
         timing = {r["stage"]: float(r["wall_s"]) for r in csv.DictReader(fh)}
     assert set(timing) == {"tests", "identification", "total"} and 0 < timing["tests"] < timing["total"]

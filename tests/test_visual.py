@@ -6,14 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
 from rerun.chunk import RrdReader
 
 from rig import build, modal, params, plots, recording
 from rig.configurations import Configuration
 from rig.reference import MODE_NAMES
 
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+from checks import check_png
+
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
 
@@ -28,22 +28,12 @@ def modes(article):
     return modal.normal_modes(article.model, article.qpos_eq)
 
 
-def _check_png(path: Path) -> None:
-    assert path.read_bytes()[:8] == PNG_SIGNATURE
-    assert path.stat().st_size > 20_000  # a drawing, not a blank canvas
-    with Image.open(path) as im:
-        im.verify()
-    with Image.open(path) as im:
-        assert im.width >= 600 and im.height >= 400
-        assert len(np.unique(np.asarray(im.convert("L")))) > 20
-
-
 def test_mode_shape_pngs(article, modes, tmp_path):
     paths = plots.plot_mode_shapes(article, modes, tmp_path)
     assert [p.name for p in paths] == [f"mode_{k}_{n}.png" for k, n in enumerate(MODE_NAMES, start=1)]
     for p in paths:
-        _check_png(p)
-    _check_png(plots.render_article_png(article, tmp_path / "article.png"))
+        check_png(p)
+    check_png(plots.render_article_png(article, tmp_path / "article.png"))
     assert sorted(tmp_path.iterdir()) == sorted(paths + [tmp_path / "article.png"])  # no temporaries left
 
 

@@ -1,0 +1,28 @@
+"""Content checks shared by the tests: a file is checked for what it holds, not that it exists."""
+
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def check_png(path: Path, min_width: int = 600, min_height: int = 400, min_levels: int = 20) -> None:
+    """A valid PNG of at least that size that holds a drawing (many grey levels), not a blank canvas."""
+    path = Path(path)
+    assert path.read_bytes()[:8] == PNG_SIGNATURE, path
+    with Image.open(path) as im:
+        im.verify()
+    with Image.open(path) as im:
+        assert im.width >= min_width and im.height >= min_height, (path, im.size)
+        assert len(np.unique(np.asarray(im.convert("L")))) > min_levels, path
+
+
+def rrd_entity_paths(path: Path) -> set[str]:
+    """The entity paths a Rerun recording holds (read with Rerun's own reader)."""
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(Path(path))
+    assert len(reader.recordings()) == 1, path
+    return {chunk.entity_path for chunk in reader.stream()}
