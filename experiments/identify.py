@@ -31,15 +31,14 @@ The tests, as on the article (Callahan 2019, section 4), per configuration:
   headroom; the first bending pair (12 % damping, 4.5-7.2 Hz) is the mode the drive reaches
   least, the 0.25 V deadzone and the armatures' friction (0.005 N per unit) weigh less the
   larger the motion, and the lightly damped modes above the table band (31-40 Hz) ring up
-  hardest. At these levels the peak acceleration stays below about 255 in/s^2 (0.66 g, seeds 0-3) and the
-  armature stroke below 3.6 mm of +/-6.35 mm in every configuration; the interlock never trips;
+  hardest. The peak acceleration and armature stroke each test reached are in DIR/test_log.csv
+  (the README gives the measured figures); the interlock guards the rest;
 - two step tests for the thesis-style damping check, 0.2 s after the start, 4 s records: 2 V
   on both gust inputs (symmetric) and +0.6 V / -0.6 V (antisymmetric: a larger step rolls the
   suspended article onto the stingers' end stops).
 
 Rig time per configuration: 4 x 20.5 s of chirps and 2 x 4 s of steps (each after a 0.5 s
-tare), 92 s. All seven configurations: 107 s of wall time on the 2-core machine with ``--jobs
-2`` (tests 90 s, identification and outputs 15 s), printed at the end of every run.
+tare), 92 s. The wall time is printed at the end of every run and written to DIR/timing.csv.
 
 Every run has its own seed, SeedSequence([seed, config, test index]), so results do not depend
 on how runs are spread over processes (``--jobs``).
@@ -118,16 +117,8 @@ the committed regression table of tests/test_identify.py:
 
 Diagnostics (never for the golden table): ``--stiction off`` zeroes the armatures' friction,
 ``--deadzone off`` the drive units' deadzone, ``--amplitude-scale`` scales every test signal.
-What the rig's nonlinearities cost, measured (configuration 3, the earlier 1-40 Hz test with the
-second bending pair driven at 0.65 V): the armatures' friction acts on the wings as Coulomb
-damping, largest where the motion is smallest: +19 % on that pair's 2 % damping at 0.01 N per
-unit, +4 % with the friction off; the Hann window had added another 3-8 % there, hence
-FRF_WINDOW. On the current test the worst damping value is the first antisymmetric bending's
-(+9.4 % at seed 0, +5 to +12 % over seeds 0-3 in configuration 1); it stays near +9 % with
-``--stiction off`` and with the FRF corrected for the DAQ's delay and the accelerometers'
-filter, and moves with the fit band on the same records (+9.4 % over 2-35 Hz, +6.5 % over
-2-30 Hz, -3.6 % over 4-35 Hz): the fit's uncertainty on a broad, 12 %-damped mode. Over configurations
-1-3 the mean damping error is +3.2 %, +1.9 % with ``--stiction off``.
+What the rig's nonlinearities cost the identification, as measured with them: the README's
+identification section.
 """
 
 from __future__ import annotations
