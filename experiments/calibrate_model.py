@@ -14,9 +14,7 @@ differential evolution plus a polish, about 7 min, two at a time with ``--jobs 2
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import sys
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +24,7 @@ from experiments.common import config_list, positive_int
 from rig import calibration, configurations, params
 from rig.io import atomic_write_text
 from rig.paths import DEFAULT_CONFIGURATIONS, DEFAULT_PARAMETERS, MODEL_DIR, SURVEY_TABLE
+from rig.tasks import Executor
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -76,13 +75,14 @@ def main(argv: list[str] | None = None) -> int:
         params.write_values(args.parameters, {(s, k): fitted[s][k] for s, k, _, _ in calibration.STRUCTURE_FREE})
         prm = params.load(args.parameters)
     if args.stage in ("configs", "all"):
-        # Configurations are independent fits: one process each, the file rewritten as each lands.
-        with ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(calibration.calibrate_configuration, prm, configs[cid], min(args.max_evals, 60), args.generations, cid): cid
-                       for cid in args.configs}
-            for fut in tqdm(as_completed(futures), total=len(futures), desc="sandbag fits", unit="config"):
-                cid = futures[fut]
-                fitted, res = fut.result()
+        # Configurations are independent fits: one process each (the campaign's executor), the
+        # file rewritten as each lands.
+        tasks_ = [(prm, configs[cid], min(args.max_evals, 60), args.generations, cid) for cid in args.configs]
+        with Executor(args.jobs) as executor:
+            for i, (fitted, res) in tqdm(executor.run(calibration.calibrate_configuration_task, tasks_,
+                                                      names=[f"cfg{cid}" for cid in args.configs]),
+                                         total=len(tasks_), desc="sandbag fits", unit="config"):
+                cid = args.configs[i]
                 tqdm.write(f"cfg{cid}: errors {np.round(res.errors_pct, 2)} % after {res.evaluations} evaluations")
                 configs[cid] = fitted
                 text = configurations.to_toml(configs)

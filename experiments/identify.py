@@ -943,19 +943,18 @@ def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: in
     """
     from tqdm import tqdm
 
+    from rig.tasks import Executor
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     repeats = QUICK_REPEATS if quick else REPEATS
     timing = {}
     t0 = time.perf_counter()
     by_config: dict[int, dict] = {c: {} for c in configs}
-    pool = None
     jobs = max(1, int(jobs))
-    if jobs > 1:
-        import multiprocessing as mp
-
-        pool = mp.get_context("spawn" if sys.platform == "darwin" else "fork").Pool(jobs)
-    try:
+    # The campaign's executor: this process for one job, else a local cluster of fresh processes
+    # (not forks of one that already runs MuJoCo's and BLAS's threads).
+    with Executor(jobs) as executor:
         if from_records is not None:
             for c in configs:
                 by_config[c] = load_records(from_records, c)
@@ -965,10 +964,10 @@ def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: in
                         "configurations": str(configurations_file), "keep_run": records == "save",
                         "stiction": stiction, "deadzone": deadzone, "amplitude_scale": amplitude_scale}
             tasks = [(c, i, settings) for c in configs for i in range(len(plan(repeats)))]
-            results = pool.imap_unordered(run_test, tasks) if pool else map(run_test, tasks)
+            results = executor.run(run_test, tasks, names=[f"cfg{c}-{i}" for c, i, _ in tasks])
             bar = tqdm(total=len(tasks), desc="rig tests", unit="run", disable=not progress)
             runs = {}
-            for rec, run in results:
+            for _, (rec, run) in results:
                 by_config[rec.config][rec.test] = rec
                 runs[(rec.config, rec.test)] = run
                 bar.set_postfix_str(f"cfg{rec.config} {rec.test}")
@@ -983,15 +982,11 @@ def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: in
         timing["tests_s"] = time.perf_counter() - t0
         t1 = time.perf_counter()
         tasks = [(c, by_config[c], orders, out, rerun, str(parameters), str(configurations_file)) for c in configs]
-        results = pool.imap_unordered(_identify_task, tasks) if pool else map(_identify_task, tasks)
+        results = executor.run(_identify_task, tasks, names=[f"cfg{c}" for c in configs])
         per_config = {}
-        for r in tqdm(results, total=len(tasks), desc="identification", unit="config", disable=not progress):
+        for _, r in tqdm(results, total=len(tasks), desc="identification", unit="config", disable=not progress):
             per_config[r["config"]] = r
         timing["identification_s"] = time.perf_counter() - t1
-    finally:
-        if pool is not None:
-            pool.close()
-            pool.join()
 
     from rig.tables import write_csv
 

@@ -241,3 +241,8 @@ def calibrate_configuration(params: Parameters, config: Configuration, max_nfev:
     validate(fitted, params)
     f = table_frequencies(params, fitted)
     return fitted, FitResult(f, 100 * (f / target - 1), de.nfev + res.nfev)
+
+
+def calibrate_configuration_task(payload: tuple) -> tuple[Configuration, FitResult]:
+    """``calibrate_configuration(*payload)``: one executor task (``rig.tasks.Executor.run``)."""
+    return calibrate_configuration(*payload)
