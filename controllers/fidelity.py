@@ -148,7 +148,7 @@ FIXES = (
 RESTORED = (("W = 1e-2, V in (in/s^2)^2", "estimator"), ("LQ R = 10 I", "lq_R"), ("printed washout", "washout_hz"))
 
 
-def former_choices(keep=("estimator", "lq_R", "washout_hz")) -> dict:
+def former_choices(keep=()) -> dict:
     """suite.design keyword arguments that restore the named former design choices."""
     from rig.accelerometers import G, IN_PER_M
     from rig.reference import noise_covariance_v2
@@ -193,12 +193,21 @@ def study(params: Parameters, configs, config_ids=range(7)) -> list[LoopResult]:
     former_params = params.replace(FORMER_SUSPENSION)
     plants = {True: rig_plants(params, configs, config_ids), False: rig_plants(former_params, configs, config_ids)}
     rig_params = {True: params, False: former_params}
-    out = evaluate(fe_designs(former_params, configs, **former_choices()), plants[False], FORMER, "one-sample delay")
+    cache: dict = {}
+
+    def designs(fixed: bool, keep=()) -> dict[str, suite.Design]:
+        """The suite on the current (fixed) or former rig with the named former choices, designed once."""
+        if (fixed, tuple(keep)) not in cache:
+            cache[(fixed, tuple(keep))] = fe_designs(rig_params[fixed], configs, **former_choices(keep))
+        return cache[(fixed, tuple(keep))]
+
+    every = ("estimator", "lq_R", "washout_hz")
+    out = evaluate(designs(False, every), plants[False], FORMER, "one-sample delay")
     for label, fixed, variant, keep in FIXES:
-        out += evaluate(fe_designs(rig_params[fixed], configs, **former_choices(keep)), plants[fixed], label, variant)
-    out += loop_variants(fe_designs(params, configs), plants[True])
+        out += evaluate(designs(fixed, keep), plants[fixed], label, variant)
+    out += loop_variants(designs(True), plants[True])
     for label, choice in RESTORED:
-        out += evaluate(fe_designs(params, configs, **former_choices((choice,))), plants[True], label)
+        out += evaluate(designs(True, (choice,)), plants[True], label)
     out += evaluate(fe_designs(params, configs, W=fourfold_W(params, configs)), plants[True], FOURFOLD)
     return out
 

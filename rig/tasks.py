@@ -91,7 +91,11 @@ class Executor:
         from dask.distributed import as_completed
 
         kw = {"key": [f"{fn.__name__}-{n}" for n in names]} if names is not None else {}
-        futures = self.client.map(fn, list(payloads), pure=False, **kw)
+        # Payloads go to the workers as data, not inside the task graph (identification's records
+        # are tens of MB: embedded, every one would travel with the graph), and to every worker,
+        # so that a lost worker loses no payload and Dask can rerun its task elsewhere.
+        data = self.client.scatter(list(payloads), broadcast=True)
+        futures = self.client.map(fn, data, pure=False, **kw)
         index = {f.key: i for i, f in enumerate(futures)}
         for fut in as_completed(futures, loop=self.client.loop):
             yield index[fut.key], fut.result()
