@@ -27,7 +27,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun_loader_mjcf import MJCFLogger, MJCFRecorder
 
-from rig.article import ACCELEROMETERS, STINGERS, ArticleModel
+from rig.article import ACCEL_SITES, ACCELEROMETERS, STINGERS, ArticleModel
 from rig.io import atomic_path
 from rig.runner import Run
 
@@ -60,7 +60,12 @@ def blueprint() -> rrb.Blueprint:
     )
 
 
-def _scalars(rec: rr.RecordingStream, path: str, t: np.ndarray, values: np.ndarray) -> None:
+# Legends name the physical thing, not the entity's last path element.
+ACCEL_LABELS = {a: f"{a} ({edge.upper()} {side})" for a, (side, edge) in ACCEL_SITES.items()}
+
+
+def _scalars(rec: rr.RecordingStream, path: str, t: np.ndarray, values: np.ndarray, name: str) -> None:
+    rec.log(path, rr.SeriesLines(names=[name]), static=True)
     rr.send_columns(path, indexes=[rr.TimeColumn(TIMELINE, duration=t)], columns=rr.Scalars.columns(scalars=values), recording=rec)
 
 
@@ -105,17 +110,18 @@ def log_run(rec: rr.RecordingStream, article: ArticleModel, run: Run) -> None:
     # Every channel at the DAQ rate, grouped by kind.
     t = run["time"]
     if run.n:
-        for j in range(4):
-            _scalars(rec, f"{ROOT}/sensors/accel/{j + 1}", t, run["accel_in_s2"][:, j])
-            _scalars(rec, f"{ROOT}/sensors/accel_v/{j + 1}", t, run["accel_v"][:, j])
+        for j, a in enumerate(ACCELEROMETERS):
+            _scalars(rec, f"{ROOT}/sensors/accel/{j + 1}", t, run["accel_in_s2"][:, j], f"{ACCEL_LABELS[a]} (in/s^2)")
+            _scalars(rec, f"{ROOT}/sensors/accel_v/{j + 1}", t, run["accel_v"][:, j], f"{ACCEL_LABELS[a]} (V)")
         for j, s in enumerate(STINGERS):
-            _scalars(rec, f"{ROOT}/sensors/force/{s}", t, run["force_n"][:, j])
-            _scalars(rec, f"{ROOT}/sensors/force_v/{s}", t, run["force_v"][:, j])
-            _scalars(rec, f"{ROOT}/sensors/encoder/{s}", t, run["encoder_m"][:, j] * 1e3)
-            _scalars(rec, f"{ROOT}/drive/{s}", t, run["drive_v"][:, j])
-            _scalars(rec, f"{ROOT}/truth/coil_force/{s}", t, run["coil_force_n"][:, j])
+            _scalars(rec, f"{ROOT}/sensors/force/{s}", t, run["force_n"][:, j], f"{s} force gauge (N)")
+            _scalars(rec, f"{ROOT}/sensors/force_v/{s}", t, run["force_v"][:, j], f"{s} force gauge (V)")
+            _scalars(rec, f"{ROOT}/sensors/encoder/{s}", t, run["encoder_m"][:, j] * 1e3, f"{s} encoder (mm)")
+            _scalars(rec, f"{ROOT}/drive/{s}", t, run["drive_v"][:, j], f"{s} drive (V)")
+            _scalars(rec, f"{ROOT}/truth/coil_force/{s}", t, run["coil_force_n"][:, j], f"{s} coil force, truth (N)")
+        unit = run.channels["control_output"].unit
         for j, s in enumerate(run.channels["control_output"].columns):
-            _scalars(rec, f"{ROOT}/control/{s}", t, run["control_output"][:, j])
+            _scalars(rec, f"{ROOT}/control/{s}", t, run["control_output"][:, j], f"{s} controller output ({unit})")
     rec.set_time(TIMELINE, duration=float(t[-1]) if run.n else 0.0)
     level = rr.TextLogLevel.INFO if run.ok else rr.TextLogLevel.ERROR
     md = run.metadata

@@ -26,3 +26,16 @@ def rrd_entity_paths(path: Path) -> set[str]:
     reader = RrdReader(Path(path))
     assert len(reader.recordings()) == 1, path
     return {chunk.entity_path for chunk in reader.stream()}
+
+
+def rrd_series_names(path: Path) -> dict[str, list[str]]:
+    """{entity path: the SeriesLines names logged statically there} of a Rerun recording."""
+    from rerun.chunk import RrdReader
+
+    out = {}
+    for chunk in RrdReader(Path(path)).stream():
+        if chunk.is_static:
+            batch = chunk.to_record_batch()
+            if "SeriesLines:names" in batch.schema.names:
+                out[chunk.entity_path] = [n for row in batch.column("SeriesLines:names").to_pylist() for n in row]
+    return out

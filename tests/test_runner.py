@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
+from checks import rrd_series_names
+
 from rig import accelerometers, actuators, configurations, daq, h5, live, params, runner, signals
 from rig.article import STINGERS
 from rig.build import build_article
@@ -379,6 +381,12 @@ def test_cli_run_writes_hdf5_and_a_verified_rerun_recording(tmp_path, capsys):
     frames = _frames(reader, live.TIMELINE)
     assert len(frames["/rig/sensors/accel/1"]) == 200 and len(frames["/rig/drive/aileron_left"]) == 200
     assert len(set(frames["/rig/bodies/wing_left_10"])) == 20 and len(frames["/rig/forces/gust_left"]) == 20  # 50 Hz
+    # Legends name the physical thing, with its unit.
+    names = rrd_series_names(rrd)
+    assert names["/rig/sensors/accel/1"] == ["accel_1 (LE left) (in/s^2)"]
+    assert names["/rig/sensors/accel_v/4"] == ["accel_4 (TE right) (V)"]
+    assert names["/rig/drive/aileron_left"] == ["aileron_left drive (V)"]
+    assert names["/rig/sensors/encoder/gust_right"] == ["gust_right encoder (mm)"]
 
 
 def _free_port() -> int:
