@@ -139,7 +139,7 @@ from experiments.common import config_list
 from rig.lft import uncertainty_coefficients
 from rig.identification import FIT_BAND_HZ, IdentificationError, default_orders, estimate_frf_records, lsfd, mac
 from rig.identification.frf import FRF
-from rig.identification.lscf import ModalModel, check_orders, pole_from_modal
+from rig.identification.lscf import PoleResidueModel, check_orders, pole_from_modal
 from rig.identification.shapes import UNCLASSIFIED, mac_matrix, realise
 from rig.identification.stabilisation import Diagram, stabilisation
 from rig.daq import SAMPLE_RATE_HZ
@@ -340,7 +340,7 @@ class Identification:
     diagrams: dict
     modes: list
     table: dict
-    model: ModalModel
+    model: PoleResidueModel
     orders: list
     band_hz: tuple
     n_periods: int
@@ -638,7 +638,7 @@ def identify(records: dict, *, config: int, orders=None, band_hz=FIT_BAND_HZ, re
             m.name = n
         model = lsfd(frf.f_hz, frf.H1, [m.pole for m in modes], band_hz=band_hz)
     else:
-        model = ModalModel(poles=np.zeros(0, complex), residues=np.zeros((0, 4, 4), complex), residuals={})
+        model = PoleResidueModel(poles=np.zeros(0, complex), residues=np.zeros((0, 4, 4), complex), residuals={})
     table = {m.name: m for m in modes if m.name != UNCLASSIFIED}
     return Identification(config, frf, half_frf, diagrams, modes, table, model, list(orders), tuple(band_hz),
                           int(min(n_periods)), references, asymmetry)
@@ -932,7 +932,7 @@ def _identify_task(task):
             "references": ident.references, "asymmetry": ident.asymmetry, "tests": tests}
 
 
-def run_campaign(configs: list[int], out: Path, *, quick: bool = False, seed: int = 0, jobs: int = 2, orders=None,
+def run_identification(configs: list[int], out: Path, *, quick: bool = False, seed: int = 0, jobs: int = 2, orders=None,
                  rerun: bool = False, records: str = "off", from_records: Path | None = None,
                  stiction: bool = True, deadzone: bool = True, amplitude_scale: float = 1.0,
                  parameters=DEFAULT_PARAMETERS, configurations_file=DEFAULT_CONFIGURATIONS, progress: bool = True) -> dict:
@@ -1097,7 +1097,7 @@ def main(argv: list[str] | None = None) -> int:
         for c in args.config:
             configurations.get(configs, c)
         t0 = time.perf_counter()
-        result = run_campaign(args.config, args.out, quick=args.quick, seed=args.seed, jobs=args.jobs, orders=args.orders,
+        result = run_identification(args.config, args.out, quick=args.quick, seed=args.seed, jobs=args.jobs, orders=args.orders,
                               rerun=args.rerun == "save", records=args.records, from_records=args.from_records,
                               stiction=args.stiction == "on", deadzone=args.deadzone == "on",
                               amplitude_scale=args.amplitude_scale,

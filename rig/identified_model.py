@@ -22,8 +22,8 @@ from rig.modal_model import ModalModel, ModelError
 from rig.article import STINGERS
 from rig.reference import MODE_NAMES
 
-FIT_BAND_HZ = (18 / (2 * np.pi), 180 / (2 * np.pi))  # the thesis's 18-180 rad/s
-CHIRP_AMPLITUDE_V = 1.28  # V: the identification chirps' mean aileron amplitude over FIT_BAND_HZ (experiments/identify.py)
+THESIS_BAND_HZ = (18 / (2 * np.pi), 180 / (2 * np.pi))  # the thesis's 18-180 rad/s
+CHIRP_AMPLITUDE_V = 1.28  # V: the identification chirps' mean aileron amplitude over THESIS_BAND_HZ (experiments/identify.py)
 
 
 def newtons_per_volt(hardware_seed: int = 0, amplitude_v: float = CHIRP_AMPLITUDE_V) -> np.ndarray:
@@ -34,7 +34,7 @@ def newtons_per_volt(hardware_seed: int = 0, amplitude_v: float = CHIRP_AMPLITUD
     return np.asarray(cal.volts_to_force(np.full(len(STINGERS), amplitude_v))) / amplitude_v
 
 
-def fit_shapes(f_hz: np.ndarray, H: np.ndarray, freqs_hz: np.ndarray, zetas: np.ndarray, band_hz=FIT_BAND_HZ) -> np.ndarray:
+def fit_shapes(f_hz: np.ndarray, H: np.ndarray, freqs_hz: np.ndarray, zetas: np.ndarray, band_hz=THESIS_BAND_HZ) -> np.ndarray:
     """(r, no, ni) real modal matrices G_k fitted to H (nf, no, ni) over ``band_hz``."""
     f = np.asarray(f_hz).ravel()
     k = (f >= band_hz[0]) & (f <= band_hz[1]) & np.all(np.isfinite(H.reshape(len(f), -1)), axis=1)

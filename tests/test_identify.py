@@ -188,9 +188,9 @@ def test_chirp_design():
 def test_identified_model_drive_amplitude_follows_the_chirp():
     # rig.identified_model turns volts into newtons at the chirps' mean aileron amplitude over
     # its fit band: it must follow the chirp design
-    from rig.identified_model import CHIRP_AMPLITUDE_V, FIT_BAND_HZ
+    from rig.identified_model import CHIRP_AMPLITUDE_V, THESIS_BAND_HZ
 
-    f = np.linspace(*FIT_BAND_HZ, 2001)
+    f = np.linspace(*THESIS_BAND_HZ, 2001)
     assert CHIRP_AMPLITUDE_V == pytest.approx(ident.chirp_envelope_v("aileron", f).mean(), rel=0.03)
 
 
@@ -237,7 +237,7 @@ def _cases(configs):
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory):
     out = tmp_path_factory.mktemp("identify")
-    return out, ident.run_campaign(list(DEFAULT_CONFIGS), out, jobs=2, records="save", progress=False)
+    return out, ident.run_identification(list(DEFAULT_CONFIGS), out, jobs=2, records="save", progress=False)
 
 
 def test_outputs_written(campaign):
@@ -334,7 +334,7 @@ def test_uncertainty_coefficients_follow_the_survey(campaign):
 def test_other_seeds_meet_the_accuracy_targets(tmp_path, seed):
     # The golden run is one noise realisation: the setting must meet the issue's tolerances on
     # others too (about 2 minutes per seed on two cores).
-    result = ident.run_campaign(list(range(7)), tmp_path, seed=seed, jobs=2, progress=False)
+    result = ident.run_identification(list(range(7)), tmp_path, seed=seed, jobs=2, progress=False)
     rows = _rows(result)
     failures = []
     for c in range(7):

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rig.identification.frf import FRF, estimate_frf, estimate_frf_records  # noqa: F401
-from rig.identification.lscf import ModalModel, lsfd, plscf  # noqa: F401
+from rig.identification.lscf import PoleResidueModel, lsfd, plscf  # noqa: F401
 from rig.identification.shapes import UNCLASSIFIED, classify, mac, mac_matrix  # noqa: F401
 from rig.identification.stabilisation import (Diagram, IdentificationError, Pick, pick_modes,  # noqa: F401
                                               stabilisation)
@@ -43,12 +43,12 @@ def default_orders(n_inputs: int, n_modes: int = 6) -> range:
 @dataclass(frozen=True)
 class Identification:
     """Identified modes in frequency order: f_hz (m,) Hz, zeta (m,), names (m,) table names,
-    model (ModalModel: poles rad/s, residues (m, no, ni), residual terms), picks, diagram."""
+    model (PoleResidueModel: poles rad/s, residues (m, no, ni), residual terms), picks, diagram."""
 
     f_hz: np.ndarray
     zeta: np.ndarray
     names: list
-    model: ModalModel
+    model: PoleResidueModel
     picks: list
     diagram: Diagram
     band_hz: tuple

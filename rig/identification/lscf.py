@@ -165,7 +165,7 @@ def plscf(f_hz, H, orders, *, band_hz=(2.0, 35.0), n_modes: int = 6, weights=Non
 
 
 @dataclass(frozen=True)
-class ModalModel:
+class PoleResidueModel:
     """Poles (m,) rad/s (Im > 0), residues (m, no, ni) complex, residual terms
     {power q: (no, ni) real} multiplying (jw)^q, in the FRF's units."""
 
@@ -216,7 +216,7 @@ def residue_shape(R) -> np.ndarray:
     return _normalise(U[:, 0])
 
 
-def lsfd(f_hz, H, poles, *, band_hz=(2.0, 35.0), residual_powers=DEFAULT_RESIDUAL_POWERS) -> ModalModel:
+def lsfd(f_hz, H, poles, *, band_hz=(2.0, 35.0), residual_powers=DEFAULT_RESIDUAL_POWERS) -> PoleResidueModel:
     """Residues of given poles (rad/s, Im > 0) and real residual terms, least squares over the band.
 
     All no * ni channels share one basis, so one real least-squares solve with no * ni
@@ -238,4 +238,4 @@ def lsfd(f_hz, H, poles, *, band_hz=(2.0, 35.0), residual_powers=DEFAULT_RESIDUA
     m = poles.size
     Rk = (x[:m] + 1j * x[m:2 * m]).reshape(m, no, ni)
     resid = {int(q): x[2 * m + i].reshape(no, ni) for i, q in enumerate(residual_powers)}
-    return ModalModel(poles=poles, residues=Rk, residuals=resid)
+    return PoleResidueModel(poles=poles, residues=Rk, residuals=resid)
