@@ -1,1 +1,28 @@
-"""The virtual Iron Bird rig: model, hardware, experiments, analysis and reports."""
+"""The virtual Iron Bird rig: model, hardware, experiments, analysis and reports.
+
+The entry points, for scripts (imported on first use, so ``import rig`` stays light)::
+
+    import rig
+    article = rig.article_from_files(0)                       # the nominal article, settled and damped
+    volts = rig.excitation("white-noise", 4.0, 1.0, seed=1)  # gust-pair volts at 500 Hz
+    run = rig.run_experiment(article, volts, seed=1)          # the 500 Hz DAQ loop (open loop)
+    run["accel_in_s2"]                                        # (n, 4) in/s^2
+
+``rig.normal_modes`` and ``rig.survey`` analyse the article; ``rig.sampled_sweep`` the robustness of
+a discrete controller in the rig's sampled loop.
+"""
+
+_ENTRY_POINTS = {
+    "article_from_files": "rig.build", "build_article": "rig.build",
+    "excitation": "rig.signals", "run_experiment": "rig.runner", "Rig": "rig.runner",
+    "normal_modes": "rig.modal", "survey": "rig.survey", "sampled_sweep": "rig.sampled_robustness",
+}
+__all__ = sorted(_ENTRY_POINTS)
+
+
+def __getattr__(name: str):
+    if name in _ENTRY_POINTS:
+        import importlib
+
+        return getattr(importlib.import_module(_ENTRY_POINTS[name]), name)
+    raise AttributeError(f"module 'rig' has no attribute {name!r}")

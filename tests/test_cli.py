@@ -68,3 +68,17 @@ def test_models_are_found_from_any_folder(tmp_path):
                           "--plots", "off"], cwd=tmp_path, env=env, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "s" / "modal_survey.csv").is_file()
+
+
+def test_readme_python_example(capsys):
+    # The README's "From Python" block, run as written.
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = text.split("## From Python", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)
+    assert namespace["closed"].status == "ok" and namespace["closed"].n == 2000
+    assert namespace["closed"].metadata["controller"] == "LQGF"
+    out = capsys.readouterr().out
+    assert out.startswith("ok [")
