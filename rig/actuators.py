@@ -102,6 +102,13 @@ def apply_stiction(model: mujoco.MjModel, units) -> None:
         model.dof_frictionloss[model.jnt_dofadr[jid]] = u.stiction_n
 
 
+def interval_mean_weight(bandwidth_hz, dt: float):
+    """g = (1 - exp(-w dt)) / (w dt): the weight of a sample's starting current in the mean current of
+    the first-order loop's exponential approach over that sample (w = 2 pi bandwidth_hz)."""
+    wdt = 2 * np.pi * np.asarray(bandwidth_hz, dtype=float) * dt
+    return -np.expm1(-wdt) / wdt
+
+
 class DriveChain:
     """Volts on the analog outputs -> coil forces (N), for n units (4 on the rig).
 
@@ -125,7 +132,7 @@ class DriveChain:
         self.gain, self.limit, self.kf, self.deadzone = p("amplifier_gain_a_per_v"), p("current_limit_a"), p("force_constant_n_per_a"), p("deadzone_v")
         wdt = 2 * np.pi * p("bandwidth_hz") * self.dt
         self._a = np.exp(-wdt)             # current-loop decay over one interval
-        self._g = -np.expm1(-wdt) / wdt    # weight of the starting current in the interval mean
+        self._g = interval_mean_weight(p("bandwidth_hz"), self.dt)  # weight of the starting current in the interval mean
         self.reset()
 
     def reset(self) -> None:

@@ -24,7 +24,7 @@ import numpy as np
 
 from rig.statespace import closed_loop_A, freqresp, is_stable, lower_lft, parts
 from rig import lft
-from rig.actuators import NOMINAL as NOMINAL_ACTUATOR
+from rig.actuators import NOMINAL as NOMINAL_ACTUATOR, interval_mean_weight
 from rig.daq import COMPUTE_DELAY_S
 from rig.modal_model import CONTROL_INPUTS, ModalModel
 
@@ -34,7 +34,7 @@ AMPLIFIER_BANDWIDTH_HZ = NOMINAL_ACTUATOR["bandwidth_hz"]  # the Copley 412CE cu
 OMEGA = 2 * np.pi * np.logspace(np.log10(0.5), np.log10(60.0), 700)  # rad/s
 
 
-def _sigma_max(H: np.ndarray) -> np.ndarray:
+def sigma_max(H: np.ndarray) -> np.ndarray:
     return np.linalg.svd(H, compute_uv=False)[..., 0]
 
 
@@ -63,9 +63,9 @@ def multiplicative(P: control.StateSpace, K: control.StateSpace, omega=OMEGA, le
     omega = np.union1d(omega, [w for w in (t_w, p_w) if np.isfinite(w) and w > 0])
     Pj, Kj = freqresp(P, omega), freqresp(K, omega)
     S, T = sensitivities(Pj, Kj)
-    sT = _sigma_max(T)
+    sT = sigma_max(T)
     rs = 100.0 / (level * float(t_peak))
-    w1S = _sigma_max(S) / float(p_peak)
+    w1S = sigma_max(S) / float(p_peak)
     rp = 0.0 if np.any(w1S >= 1) else 100.0 * float(np.min((1 - w1S) / (level * sT)))
     return float(rs), float(rp)
 
@@ -174,8 +174,7 @@ def amplifier_blend(bandwidth_hz: float, dt: float) -> float:
     g = (1 - exp(-w dt)) / (w dt); at 800 Hz and 2 ms the current settles within the sample
     (exp(-w dt) ~ 4e-5, neglected), so i[k-1] is i_ref[k-1].
     """
-    wdt = 2 * np.pi * bandwidth_hz * dt
-    return float(-np.expm1(-wdt) / wdt)
+    return float(interval_mean_weight(bandwidth_hz, dt))
 
 
 @dataclass(frozen=True)

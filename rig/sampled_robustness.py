@@ -105,10 +105,6 @@ def _search(test, direction: float, end: float) -> Failure:
     return Failure(end, SWEEP_LIMIT)
 
 
-def _poles(loop) -> np.ndarray:
-    return np.linalg.eigvals(loop.A)
-
-
 def least_damped(z: np.ndarray, dt: float, min_hz: float = 0.1) -> tuple[float, float]:
     """(frequency in Hz, damping ratio) of the least damped oscillatory pole of a discrete loop above ``min_hz``."""
     s = np.log(z.astype(complex)) / dt
@@ -154,7 +150,7 @@ def sampled_sweep(full: ModalModel, controller, U: dict[str, float], performance
         p = member(delta)
         if p is None:
             return SWEEP_LIMIT, math.nan, ""
-        z = _poles(rig_loop(p, controller, **loop))
+        z = np.linalg.eigvals(rig_loop(p, controller, **loop).A)
         i = int(np.argmax(np.abs(z)))
         if abs(z[i]) < 1.0:
             return None
@@ -181,7 +177,7 @@ def continuous_sweep(model: ModalModel, K, U: dict[str, float]) -> SampledMargin
     """The thesis's sweep on a continuous model (the design model): the same rules, the closed loop
     of ``K`` (u = K y) in continuous time, performance on ``rig.robustness.OMEGA`` refined at the modes."""
     from rig.modal_model import CONTROL_INPUTS
-    from rig.robustness import _sigma_max, sensitivities
+    from rig.robustness import sensitivities, sigma_max
     from rig.statespace import closed_loop_A, freqresp
 
     def unstable(delta: float):
@@ -204,9 +200,9 @@ def continuous_sweep(model: ModalModel, K, U: dict[str, float]) -> SampledMargin
         grid = _grid(p)
         Pj = freqresp(p.ss(CONTROL_INPUTS), grid)
         S, _ = sensitivities(Pj, freqresp(K, grid))
-        sp = _sigma_max(S @ Pj)
+        sp = sigma_max(S @ Pj)
         i = int(np.argmax(sp))
-        if sp[i] < np.max(_sigma_max(Pj)):
+        if sp[i] < np.max(sigma_max(Pj)):
             return None
         f = float(grid[i] / (2 * np.pi))
         return PERFORMANCE, f, mode_near(p, f)
@@ -230,7 +226,7 @@ def predict(full: ModalModel, controller, U: dict[str, float], margins: SampledM
         p = full.perturbed(delta, U)
     except ModelError:
         return Prediction(False, math.nan, math.nan)
-    f, zeta = least_damped(_poles(rig_loop(p, controller, **loop)), controller.dt)
+    f, zeta = least_damped(np.linalg.eigvals(rig_loop(p, controller, **loop).A), controller.dt)
     return Prediction(margins.admits(delta), f, zeta)
 
 
