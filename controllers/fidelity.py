@@ -251,9 +251,9 @@ def report(results: list[LoopResult]) -> str:
 
 def explain(design: suite.Design, plant: ModalModel) -> dict:
     """The sampled loop of one design on one plant: radius, frequency, mode, and the variants that stabilise it."""
-    rows = {v: _worst(LOOP_VARIANTS[v][0](plant), design, LOOP_VARIANTS[v][1]) for v in LOOP_VARIANTS}
-    rho, f = rows[LOOP]
-    fixes = [v for v, (r, _) in rows.items() if v != LOOP and r < 1.0]
+    results = loop_variants({design.name: design}, {0: plant})
+    rho, f = next((r.spectral_radius, r.frequency_hz) for r in results if r.variant == LOOP)
+    fixes = causes(results).get((design.name, 0), [])
     if rho < 1.0:
         cause = f"sampled loop stable (spectral radius {rho:.6f}): the interlock stopped a stable loop"
     else:

@@ -106,8 +106,7 @@ def rig_check(designs, margins, nominal_full, args) -> list[tuple]:
             dc = d.discrete()
             pred = sampled_robustness.predict(nominal_full, dc, U, margins[d.name], delta)
             z = np.linalg.eigvals(robustness.rig_loop_A(full, dc))
-            i = int(np.argmax(np.abs(z)))
-            rho, f_worst = float(abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * dc.dt))
+            rho, f_worst = robustness.largest_pole(z, dc.dt)
             f_rig, z_rig = sampled_robustness.least_damped(z, dc.dt)
             v = sampled_robustness.rig_verdict(article, dc, args.rig_seconds, seed=args.seed + c)
             rows.append((d.name, c, delta, pred.stable, rho < 1, f"{rho:.7f}", f_worst, v.status, v.growth, v.stable,

@@ -268,9 +268,13 @@ def rig_loop_stable(plant: ModalModel, controller, delay_s: float = COMPUTE_DELA
 
 def rig_loop_worst(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, **loop) -> tuple[float, float]:
     """(spectral radius, frequency in Hz of that eigenvalue) of the rig's sampled loop."""
-    z = np.linalg.eigvals(rig_loop_A(plant, controller, delay_s, **loop))
+    return largest_pole(np.linalg.eigvals(rig_loop_A(plant, controller, delay_s, **loop)), controller.dt)
+
+
+def largest_pole(z: np.ndarray, dt: float) -> tuple[float, float]:
+    """(spectral radius, frequency in Hz) of the largest of a discrete loop's eigenvalues ``z``."""
     i = int(np.argmax(np.abs(z)))
-    return float(np.abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * controller.dt))
+    return float(np.abs(z[i])), float(abs(np.angle(z[i])) / (2 * np.pi * dt))
 
 
 def fitted_delta(freqs_hz: np.ndarray, nominal_hz: np.ndarray, U: np.ndarray) -> float:

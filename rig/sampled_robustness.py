@@ -30,7 +30,7 @@ import numpy as np
 from rig.modal import RIGID_BODY_LIMIT_HZ
 from rig.modal_model import ModalModel, ModelError
 from rig.reference import MODE_NAMES
-from rig.robustness import DELTA_CAP, OMEGA, rig_loop
+from rig.robustness import DELTA_CAP, OMEGA, largest_pole, rig_loop
 
 INSTABILITY, PERFORMANCE, SWEEP_LIMIT = "instability", "performance", "sweep limit"
 STEP = 0.1  # delta grid before bisection (an unstable interval narrower than this can be missed)
@@ -150,11 +150,9 @@ def sampled_sweep(full: ModalModel, controller, U: dict[str, float], performance
         p = member(delta)
         if p is None:
             return SWEEP_LIMIT, math.nan, ""
-        z = np.linalg.eigvals(rig_loop(p, controller, **loop).A)
-        i = int(np.argmax(np.abs(z)))
-        if abs(z[i]) < 1.0:
+        rho, f = largest_pole(np.linalg.eigvals(rig_loop(p, controller, **loop).A), controller.dt)
+        if rho < 1.0:
             return None
-        f = float(abs(np.angle(z[i])) / (2 * np.pi * controller.dt))
         return INSTABILITY, f, mode_near(p, f)
 
     def underperforms(delta: float):
