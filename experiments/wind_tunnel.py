@@ -1,7 +1,7 @@
 """A flutter test on the rig in the virtual wind tunnel.
 
     ironbird wind-tunnel --config N --mode {truth,emulated} --speeds V1,V2,... --out DIR
-                         [--match suspension|all|elastic] [--controller NAME_OR_FILE] [--density RHO] [--mach M] [--decay S] [--seed K] [--rerun save|off]
+                         [--match suspension|all|elastic] [--controller none|FS-LQG|FS-LQG-nominal|FILE.npz] [--density RHO] [--mach M] [--decay S] [--seed K] [--rerun save|off]
 
 At each speed (m/s, increasing) the rig runs as it is with the doublet lattice's loads from the
 Roger approximation's lag states on its wing segments (``rig.aero.tunnel``): a sine burst on the
@@ -35,7 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "(suspension, the default; all; elastic)")
     p.add_argument("--speeds", required=True, help="air speeds V1,V2,... (m/s, increasing)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
-    p.add_argument("--controller", default="none", help="none (default), demo-velocity-feedback, or an .npz file")
+    p.add_argument("--controller", default="none", help="none (default), demo-velocity-feedback, an .npz file, or a flutter-suppression "
+                   "law redesigned at each speed (rig/aero/suppression.py): FS-LQG (on the tested configuration's model), "
+                   "FS-LQG-nominal (on configuration 0's); in --mode emulated its aileron forces add to the emulation's")
     p.add_argument("--density", type=float, default=None, help="air density (kg/m^3; default [aero] density)")
     p.add_argument("--mach", type=float, default=None, help="Mach number of the aerodynamics (default [aero] mach)")
     p.add_argument("--decay", type=float, default=20.0, help="free decay recorded after each burst (s, default 20)")

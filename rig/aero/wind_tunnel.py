@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from rig.tables import write_csv
-from rig.aero import emulation, ironbird, pk, rfa as rfas, tunnel
+from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
 
 WIND_TUNNEL_HEADER = ("config", "mode", "controller", "speed_m_s", "frequency_hz", "damping_ratio", "growth_rate_1_s", "status")
 FLUTTER_TEST_HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "method")
@@ -293,14 +293,12 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     mach = aero["mach"] if mach is None else mach
     check_inputs(speeds, density, mach)
     speeds = np.asarray(speeds, dtype=float)
-    ctrl = experiment.load_controller(controller)
-    if ctrl is not None:
-        experiment.check_controller(ctrl)
-        if mode == "emulated":
-            raise WindTunnelInputError("--mode emulated with a --controller: the suppression controller's superposition is not built yet")
+    fixed = None if controller in suppression.NAMES else experiment.load_controller(controller)
+    if fixed is not None:
+        experiment.check_controller(fixed)
     if match not in emulation.MATCH:
         raise WindTunnelInputError(f"--match {match!r}: expected one of {', '.join(emulation.MATCH)}")
-    ctrl_name = getattr(ctrl, "name", "none") if ctrl is not None else "none"
+    ctrl_name = controller if controller in suppression.NAMES else (getattr(fixed, "name", "none") if fixed is not None else "none")
 
     grid_speeds = np.linspace(aero["speed_min"], max(aero["speed_max"], speeds[-1] * 1.05), int(aero["speed_count"]))
     setup = ironbird.FlutterSetup(prm, aero, mach, density, grid_speeds, configurations)
@@ -318,7 +316,9 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     predicted = {"p-rfa": watched, "p-k": p_k.first, "p-rfa wing": next((c for c in p_rfa.crossings if not c.name.startswith("suspension")
                                                                           and c.kind == "flutter"), None)}
     partner = _partner_mode(p_rfa, watched)
-    em = emulation.build(tm, article) if mode == "emulated" else None
+    em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES else None
+    design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
+        controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
     out = Path(out)
     results, files = [], []
     for U in speeds:
@@ -332,12 +332,14 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         if antisymmetric(watched.name):
             b[:, 1] *= -1
         volts[:len(b)] = b
+        ctrl = design(U)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
             rig_ = experiment.Rig(article, physics_hook=hook)
         else:
             hook = None
-            ctrl, rig_ = emulated_rig(em, article, float(U), density, volts, match=match)
+            emu, rig_ = emulated_rig(em, article, float(U), density, volts, match=match)
+            ctrl = emu if ctrl is None else suppression.Superposed(emu, ctrl)
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
         meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
@@ -359,7 +361,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         res.predicted_partner = p_part
         h5 = write_run(out / f"{name}.h5", run, extra={"airspeed_m_s": float(U), "airspeed_unit": "m/s",
                                                        "density_kg_m3": float(density)},
-                       datasets=_aero_datasets(hook) if hook is not None else _emulation_datasets(ctrl))
+                       datasets=_aero_datasets(hook) if hook is not None else _emulation_datasets(getattr(ctrl, "emulator", ctrl)))
         res.files.append(h5)
         if record is not None:
             res.files.append(record(article, run, out / f"{name}.rrd", name=f"ironbird_{name}",
@@ -376,6 +378,14 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     frows = [(config, mode, ctrl_name, _fmt(v), method) for method, v in flutter.items()]
     files.append(write_csv(out / "flutter_test.csv", FLUTTER_TEST_HEADER, frows))
     return WindTunnelTest(config, ctrl_name, watched, predicted, results, flutter, files, tm)
+
+
+def _nominal_model(setup: ironbird.FlutterSetup) -> emulation.EmulationModel:
+    """Configuration 0's emulation model (the nominal design model of ``FS-LQG-nominal``)."""
+    import rig
+
+    article = rig.build_article(setup.params, setup.configuration(0))
+    return emulation.build(tunnel.build(setup, 0, article), article)
 
 
 def _predictions(results: list[SpeedResult], v_pre: float, density: float) -> dict[str, float | None]:

@@ -49,14 +49,6 @@ def test_all_stinger_contract_checked():
         experiment.check_controller(c)
 
 
-@pytest.fixture(scope="module")
-def emulation_model(prm, nominal):
-    from rig.aero import emulation, ironbird, tunnel
-
-    aero = ironbird.aero_parameters(prm.source)
-    setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], [10.0, 20.0])
-    tm = tunnel.build(setup, 0, nominal)
-    return emulation.build(tm, nominal), aero
 
 
 def test_stinger_participation_matches_the_coils_input_matrix(emulation_model, nominal):

@@ -1,0 +1,224 @@
+"""Active flutter suppression: the aileron stingers against the aeroelastic instability.
+
+The design model is the p-method's own state space (``rig.aero.rfa``: the retained modes with
+Roger's lag states at the set airspeed) with the two aileron stingers' forces as inputs and the
+four accelerometers' wing-normal accelerations (in/s^2) as outputs, put in the DAQ loop's
+discrete time as the rig runs it:
+
+- a zero-order hold over the 2 ms sample on the forces;
+- the command computed from the sample at t_k acts from t_k + 0.25 ms (the loop's computational
+  delay) and the accelerometers sampled at t_k see the force held since then, so the previous
+  command is a plant state: y_k = C x_k + D u_{k-1}, x_{k+1} = A x_k + B_1 u_{k-1} + B_2 u_k;
+- a digital roll-off on the four accelerometer channels (second-order Butterworth at
+  ``rolloff_hz``), part of the controller: the instability is the suspension pendulum at about
+  0.7 Hz, the sandbags move the elastic modes above it (3.6 Hz and up) by several per cent, and a
+  model-based estimator that puts gain on mismatched, 2 %-damped elastic modes destabilises them
+  (spillover; measured without the roll-off: 20-30 Hz modes unstable in configurations 3 and 6).
+
+``lqg`` is the LQG on that model (FS-LQG). Weights by Bryson's rule on the rig's limits, not on
+the outcome: the state cost is the four stinger attachments' vertical displacement over the
+armature's half stroke (6.35 mm), the control cost the aileron force over the calibrated range's
+top (4.75 N at 5 V). The Kalman filter's process noise is a 0.75 N force error on every stinger
+(the 1 V gust burst's force, unknown to the controller), its measurement noise the thesis's
+accelerometer covariance. The design airspeed is the test's (``schedule``: the law is redesigned at
+each tunnel speed, gain scheduling on dynamic pressure as flight flutter-suppression systems do).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from rig.aero import emulation
+from rig.hardware.daq import COMPUTE_DELAY_S
+from rig.model.article import STINGERS
+
+AILERONS = (STINGERS.index("aileron_left"), STINGERS.index("aileron_right"))
+DT = 1 / 500.0
+HALF_STROKE_M = 0.0127 / 2  # [stinger] stroke: the armature rests mid-stroke
+FORCE_RANGE_N = 4.75  # 1 N/V above the 0.25 V deadzone at 5 V (rig.hardware.actuators)
+FORCE_ERROR_N = 0.75  # the wind tunnel's 1 V gust burst through 1 N/V less the deadzone
+ROLLOFF_HZ = 3.0
+
+
+@dataclass(frozen=True)
+class SampledPlant:
+    """The aeroelastic model at one airspeed in the loop's discrete time, states
+    [x_ae (the p-method's), u_prev (2,)]: x+ = A x + B u + Bw w, y = C x (in/s^2);
+    ``Bw`` (n, 4): every stinger's force as a disturbance (N), ``Cz`` (4, n): the stinger
+    attachments' vertical displacement (m)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    Bw: np.ndarray
+    Cz: np.ndarray
+    speed: float
+
+
+def _zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    n, k = B.shape
+    big = sla.expm(np.block([[A, B], [np.zeros((k, n + k))]]) * dt)
+    return big[:n, :n], big[:n, n:]
+
+
+def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt: float = DT,
+                  delay_s: float = COMPUTE_DELAY_S) -> SampledPlant:
+    """The configuration's aeroelastic model (``em.tm``: basis and Roger fit) at ``speed`` (m/s),
+    the command held from ``delay_s`` after the sample (the loop's computational delay)."""
+    tm = em.tm
+    basis, rfa = tm.basis, tm.rfa
+    m = basis.m
+    A = rfa.state_matrix(basis, density, speed)
+    q, r = 0.5 * density * speed ** 2, rfa.b_ref / speed
+    Minv = np.linalg.inv(basis.M - q * r * r * rfa.A[2])
+    n = A.shape[0]
+    Bf = np.zeros((n, em.Bh.shape[1]))
+    Bf[m:2 * m] = Minv @ em.Bh
+    JP = em.Jy @ basis.shapes
+    C, D = JP @ A[m:2 * m], JP @ Minv @ em.Bh
+    Ad, Bd = _zoh(A, Bf, dt)
+    # The command computed at t_k acts from t_k + delay: the first ``delay`` of each sample still
+    # carries the previous command.
+    Ar, B_rest = _zoh(A, Bf, dt - delay_s)
+    B_prev = Bd - B_rest
+    ail = list(AILERONS)
+    Aa = np.block([[Ad, B_prev[:, ail]], [np.zeros((2, n + 2))]])
+    Ba = np.vstack([B_rest[:, ail], np.eye(2)])
+    Ca = np.hstack([C, D[:, ail]])
+    Bw = np.vstack([Bd, np.zeros((2, Bd.shape[1]))])
+    Cz = np.zeros((em.Bh.shape[1], n + 2))
+    Cz[:, :m] = em.Bh.T
+    return SampledPlant(Aa, Ba, Ca, Bw, Cz, float(speed))
+
+
+def rolloff(corner_hz: float, channels: int = 4, dt: float = DT) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C) of the digital roll-off: a second-order Butterworth low-pass per channel, ZOH-discretised."""
+    w = 2 * math.pi * corner_hz
+    a = np.array([[0.0, 1.0], [-w * w, -math.sqrt(2) * w]])
+    b = np.array([[0.0], [w * w]])
+    Ad, Bd = _zoh(np.kron(np.eye(channels), a), np.kron(np.eye(channels), b), dt)
+    return Ad, Bd, np.kron(np.eye(channels), np.array([[1.0, 0.0]]))
+
+
+def lqg(em: emulation.EmulationModel, speed: float, density: float, *, rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-LQG"):
+    """The FS-LQG law at ``speed`` (m/s): a ``DiscreteController`` (4 accelerometers in in/s^2,
+    the two aileron forces out in N, 500 Hz) = roll-off, then the filter-form LQG."""
+    from rig.experiment import DiscreteController
+
+    if not (math.isfinite(speed) and speed > 0):
+        raise ValueError(f"FS-LQG design speed {speed!r} m/s: must be finite and positive")
+    p = sampled_plant(em, speed, density)
+    Af, Bf, Cf = rolloff(rolloff_hz)
+    na, nf = p.A.shape[0], Af.shape[0]
+    # The design plant sees the rolled-off measurement.
+    A = np.block([[p.A, np.zeros((na, nf))], [Bf @ p.C, Af]])
+    B = np.vstack([p.B, np.zeros((nf, 2))])
+    C = np.hstack([np.zeros((p.C.shape[0], na)), Cf])
+    Bw = np.vstack([p.Bw, np.zeros((nf, p.Bw.shape[1]))])
+    Cz = np.hstack([p.Cz, np.zeros((p.Cz.shape[0], nf))])
+    N = A.shape[0]
+    Q = Cz.T @ Cz / HALF_STROKE_M ** 2
+    R = np.eye(2) / FORCE_RANGE_N ** 2
+    P = sla.solve_discrete_are(A, B, Q, R)
+    K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
+    W = FORCE_ERROR_N ** 2 * Bw @ Bw.T
+    W = W + 1e-9 * np.trace(W) / N * np.eye(N)  # keeps the filter's Riccati equation regular
+    V = emulation.accelerometer_noise_in_s2()
+    Pf = sla.solve_discrete_are(A.T, C.T, W, V)
+    L = Pf @ C.T @ np.linalg.inv(C @ Pf @ C.T + V)
+    I = np.eye(N)
+    # Filter form: x_k|k = x_k|k-1 + L (yf_k - C x_k|k-1), u_k = -K x_k|k, x_k+1|k = A x_k|k + B u_k.
+    Ak, Bk, Ck, Dk = (A - B @ K) @ (I - L @ C), (A - B @ K) @ L, -K @ (I - L @ C), -K @ L
+    # In series behind the roll-off, which the controller computes from the raw accelerometers.
+    nk = Ak.shape[0]
+    Ac = np.block([[Af, np.zeros((nf, nk))], [Bk @ Cf, Ak]])
+    Bc = np.vstack([Bf, np.zeros((nk, Bf.shape[1]))])
+    Cc = np.hstack([Dk @ Cf, Ck])
+    return DiscreteController(Ac, Bc, Cc, np.zeros((2, Bf.shape[1])), DT, name=name, output_unit="N")
+
+
+def closed_loop_poles(em: emulation.EmulationModel, speed: float, density: float, controller) -> np.ndarray:
+    """Continuous-equivalent poles (1/s) of the sampled loop: the configuration's aeroelastic
+    model at ``speed`` closed with a discrete ``controller`` (A, B, C, D; 4 in, 2 out)."""
+    p = sampled_plant(em, speed, density)
+    Ac, Bc, Cc, Dc = controller.A, controller.B, controller.C, controller.D
+    Acl = np.block([[p.A + p.B @ Dc @ p.C, p.B @ Cc], [Bc @ p.C, Ac]])
+    return _continuous(np.linalg.eigvals(Acl))
+
+
+def _continuous(z: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore", invalid="ignore"):  # the held command's states sit at z = 0
+        return np.log(z.astype(complex)) / DT
+
+
+def growth(poles: np.ndarray) -> tuple[float, float]:
+    """(the largest real part in 1/s, that pole's frequency in Hz)."""
+    i = int(np.argmax(poles.real))
+    return float(poles[i].real), float(abs(poles[i].imag) / (2 * math.pi))
+
+
+def closed_loop_flutter(em: emulation.EmulationModel, density: float, speeds, design) -> tuple[float | None, float | None]:
+    """The first speed of ``speeds`` (m/s, increasing) at which the loop with ``design(speed)``
+    (a controller, or None for the open loop) has a growing pole, linearly interpolated from the
+    speed before; (None, None) when it stays stable."""
+    prev = None
+    for U in np.asarray(speeds, dtype=float):
+        ctrl = design(U)
+        if ctrl is None:
+            g, f = growth(_continuous(np.linalg.eigvals(sampled_plant(em, U, density).A)))
+        else:
+            g, f = growth(closed_loop_poles(em, U, density, ctrl))
+        if g > 0:
+            if prev is None:
+                return float(U), f
+            U0, g0 = prev
+            return float(U0 + (U - U0) * (-g0) / (g - g0)), f
+        prev = (U, g)
+    return None, None
+
+
+NAMES = ("FS-LQG", "FS-LQG-nominal")
+
+
+class Superposed:
+    """The dry wind tunnel with a suppression controller on top: the emulator's four stinger
+    forces plus the controller's two aileron forces, one rig controller (``outputs = "all"``,
+    N). The emulator's estimator is told the control forces too (the DAQ knows what it commands),
+    so its model of the applied modal force stays whole."""
+
+    output_unit = "N"
+    outputs = "all"
+    n_inputs = 4
+    n_outputs = 4
+
+    def __init__(self, emulator: emulation.Emulator, controller):
+        self.emulator, self.controller = emulator, controller
+        self.dt = emulator.dt
+        self.name = f"{emulator.name}+{controller.name}"
+        self.B_ail = emulator.em.Bh[:, list(AILERONS)]
+
+    def reset(self) -> None:
+        self.emulator.reset()
+        self.controller.reset()
+
+    def step(self, y: np.ndarray) -> np.ndarray:
+        f = np.array(self.emulator.step(y), dtype=float)
+        u = self.controller.step(y)
+        f[list(AILERONS)] += u
+        self.emulator.F_applied = self.emulator.F_applied + self.B_ail @ u
+        return f
+
+
+def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel | None, density: float):
+    """speed -> the named suppression law at that speed: ``FS-LQG`` on the tested
+    configuration's own model ``em``, ``FS-LQG-nominal`` on ``nominal`` (configuration 0's)."""
+    if name not in NAMES:
+        raise ValueError(f"suppression controller {name!r}: expected one of {', '.join(NAMES)}")
+    model = em if name == "FS-LQG" else nominal
+    if model is None:
+        raise ValueError(f"{name}: needs the nominal configuration's model")
+    return lambda U: lqg(model, float(U), density, name=name)

@@ -1,0 +1,72 @@
+"""Active flutter suppression (rig/aero/suppression.py): the design model, FS-LQG, the superposition."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rig.aero import rfa as rfas, suppression as S
+
+
+def _open_loop_flutter(em, density):
+    sweep = rfas.p_sweep(em.tm.basis, em.tm.rfa, density, np.linspace(5, 60, 23))
+    return sweep.first.speed
+
+
+def test_the_sampled_design_model_flutters_where_the_p_method_does(emulation_model):
+    em, aero = emulation_model
+    rho = aero["density"]
+    v_f = _open_loop_flutter(em, rho)
+    got, f = S.closed_loop_flutter(em, rho, np.arange(25, 40, 0.5), lambda U: None)
+    assert got == pytest.approx(v_f, rel=0.01)
+    assert f == pytest.approx(0.70, abs=0.02)
+
+
+def test_the_command_delay_splits_the_sample(emulation_model):
+    em, aero = emulation_model
+    now = S.sampled_plant(em, 30.0, aero["density"], delay_s=0.0)
+    late = S.sampled_plant(em, 30.0, aero["density"])
+    whole = S.sampled_plant(em, 30.0, aero["density"], delay_s=S.DT)
+    n = now.A.shape[0] - 2
+    np.testing.assert_allclose(now.A[:n, n:], 0.0, atol=1e-15)  # no previous command in the state's update
+    np.testing.assert_allclose(whole.B[:n], 0.0, atol=1e-15)  # a whole sample late: all of it next sample
+    np.testing.assert_allclose(late.A[:n, n:] + late.B[:n], now.B[:n], rtol=1e-9, atol=1e-18)
+
+
+def test_fs_lqg_stabilises_the_model_above_its_flutter_speed(emulation_model):
+    em, aero = emulation_model
+    rho = aero["density"]
+    U = 1.2 * _open_loop_flutter(em, rho)
+    open_growth, _ = S.growth(S._continuous(np.linalg.eigvals(S.sampled_plant(em, U, rho).A)))
+    ctrl = S.lqg(em, U, rho)
+    closed, _ = S.growth(S.closed_loop_poles(em, U, rho, ctrl))
+    assert open_growth > 0 > closed
+    assert (ctrl.n_inputs, ctrl.n_outputs, ctrl.output_unit) == (4, 2, "N")
+    with pytest.raises(ValueError, match="design speed"):
+        S.lqg(em, -1.0, rho)
+
+
+def test_superposed_adds_the_control_to_the_aileron_emulation_forces(emulation_model):
+    from rig.aero import emulation
+    from rig.experiment import DiscreteController
+
+    em, aero = emulation_model
+    u = np.array([0.3, -0.2])
+    ctrl = DiscreteController(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((2, 0)), np.zeros((2, 4)), 1 / 500, name="const")
+    ctrl.step = lambda y: u
+    emu = emulation.Emulator(em, 25.0, aero["density"])
+    both = S.Superposed(emulation.Emulator(em, 25.0, aero["density"]), ctrl)
+    both.reset()
+    emu.reset()
+    y = np.array([1.0, -2.0, 0.5, 3.0])
+    f_emu, f_both = emu.step(y), both.step(y)
+    want = np.array(f_emu, dtype=float)
+    want[list(S.AILERONS)] += u
+    np.testing.assert_allclose(f_both, want)
+    np.testing.assert_allclose(both.emulator.F_applied - emu.F_applied, em.Bh[:, list(S.AILERONS)] @ u)
+
+
+def test_unknown_suppression_name_refused(emulation_model):
+    em, aero = emulation_model
+    with pytest.raises(ValueError, match="FS-LQG"):
+        S.scheduled("FS-PID", em, em, aero["density"])
