@@ -10,10 +10,11 @@ discrete time as the rig runs it:
   delay) and the accelerometers sampled at t_k see the force held since then, so the previous
   command is a plant state: y_k = C x_k + D u_{k-1}, x_{k+1} = A x_k + B_1 u_{k-1} + B_2 u_k;
 - a digital roll-off on the four accelerometer channels (second-order Butterworth at
-  ``rolloff_hz``), part of the controller: the instability is the suspension pendulum at about
-  0.7 Hz, the sandbags move the elastic modes above it (3.6 Hz and up) by several per cent, and a
-  model-based estimator that puts gain on mismatched, 2 %-damped elastic modes destabilises them
-  (spillover; measured without the roll-off: 20-30 Hz modes unstable in configurations 3 and 6).
+  ``rolloff_hz``, 3 Hz: below every configuration's first elastic mode, 4.5-5.3 Hz), part of the
+  controller: the instability is the suspension pendulum at about 0.7 Hz, the sandbags move the
+  elastic modes above it by several per cent, and a model-based estimator that puts gain on
+  mismatched, 2 %-damped elastic modes destabilises them (spillover: without the roll-off the
+  configuration 0 design left 20-30 Hz modes unstable in configurations 3 and 6).
 
 ``lqg`` is the LQG on that model (FS-LQG). Weights by Bryson's rule on the rig's limits, not on
 the outcome: the state cost is the four stinger attachments' vertical displacement over the
