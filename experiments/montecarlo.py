@@ -21,6 +21,16 @@ store, keys and resumption), and writes
 The predicted margins are the robustness analysis's modal-delta sweep (``rig.analysis.robustness``) on
 each controller's design model with the thesis's measured U; each draw's delta is fitted to its
 surveyed table-mode frequencies against the nominal configuration's (least squares).
+
+    ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K]
+
+The article in air instead (``rig.campaign.flutter_margin``): the p-method flutter of each draw, of
+the seven configurations, and the robust flutter margin over the modal delta (configuration 0,
+the thesis's measured U; repeated scalar and independent deltas), for the first instability and
+the wings' flutter (poles above 2 Hz); writes DIR/montecarlo_flutter.csv (per draw),
+DIR/montecarlo_flutter_summary.csv (fraction of draws stable at V m/s, flutter-speed percentiles,
+the margins), DIR/robust_flutter.csv (the margins against the configurations) and
+DIR/flutter_configurations.csv.
 """
 
 from __future__ import annotations
@@ -46,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--draw-seed", type=int, default=0, help="seed of the configuration draws (default 0)")
     p.add_argument("--duration", type=float, default=runs.DURATION_S, help=f"test length after the tare (s, default {runs.DURATION_S:g})")
     p.add_argument("--plots", choices=("on", "off"), default="on")
+    p.add_argument("--wind-tunnel", action="store_true", help="flutter of the draws in air and the robust flutter margin")
+    p.add_argument("--speed", type=float, default=None, help="with --wind-tunnel: air speed at which stability is counted (m/s)")
     add_loop_arguments(p)
     return p
 
@@ -53,6 +65,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     prog = "ironbird montecarlo"
+    if args.wind_tunnel or args.speed is not None:
+        return wind_tunnel(args, prog)
     spec = MonteCarloSpec(out=args.out, samples=args.samples, signal=args.signal, draw_seed=args.draw_seed,
                           duration_s=args.duration, seed=args.seed, hardware_seed=args.hardware_seed, workers=args.workers,
                           scheduler=args.scheduler,
@@ -78,6 +92,28 @@ def main(argv: list[str] | None = None) -> int:
     for s in bad:
         print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
     return 1 if (bad or result.loops.failed) else 0
+
+
+def wind_tunnel(args, prog: str) -> int:
+    from rig.campaign.flutter_margin import FlutterMonteCarloSpec, run_flutter_montecarlo
+    from rig.tables import markdown
+
+    if not args.wind_tunnel or args.speed is None:
+        print(f"{prog}: --speed goes with --wind-tunnel, and --wind-tunnel needs --speed (m/s)", file=sys.stderr)
+        return 2
+    spec = FlutterMonteCarloSpec(out=args.out, samples=args.samples, speed=args.speed, draw_seed=args.draw_seed,
+                                 parameters=args.parameters, configurations=args.configurations)
+    try:
+        result = run_flutter_montecarlo(spec, progress=lambda text: print(text, flush=True))
+    except ValueError as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    from rig.campaign.flutter_margin import ROBUST_HEADER, SUMMARY_HEADER
+
+    print(markdown(SUMMARY_HEADER, result.summary))
+    print(markdown(ROBUST_HEADER, result.robust_rows))
+    print(f"{prog}: wrote {', '.join(f.name for f in result.files)} to {args.out}")
+    return 0
 
 
 if __name__ == "__main__":

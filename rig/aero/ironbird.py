@@ -171,14 +171,18 @@ class FlutterSetup:
 
         return cf.get(self.configs, config_id)
 
+    def aeroelastic(self, article) -> tuple[structure.ModalBasis, gafs.GAFTable, rfa.RogerRFA]:
+        """The built ``article``'s modal basis, generalised-force table and Roger fit: the p-method's model."""
+        basis = modal_basis(article, self.aero["max_mode_hz"])
+        motion = spline.box_motion(article.model, article.qpos_eq, self.grid, basis.shapes)
+        table = gafs.generalized_forces(self.grid, motion, self.mach, self.b_ref, self.reduced_k, self.qjj)
+        return basis, table, rfa.fit_roger(table, int(self.aero["rfa_lags"]), k_max=self.aero["rfa_k_max"])
+
     def solve(self, config_id: int, article=None) -> ArticleFlutter:
         import rig
 
         article = article or rig.build_article(self.params, self.configuration(config_id))
-        basis = modal_basis(article, self.aero["max_mode_hz"])
-        motion = spline.box_motion(article.model, article.qpos_eq, self.grid, basis.shapes)
-        table = gafs.generalized_forces(self.grid, motion, self.mach, self.b_ref, self.reduced_k, self.qjj)
+        basis, table, approx = self.aeroelastic(article)
         sweep = pk.pk_sweep(basis, table, self.density, self.speeds)
-        approx = rfa.fit_roger(table, int(self.aero["rfa_lags"]), k_max=self.aero["rfa_k_max"])
         return ArticleFlutter(config_id, sweep, rfa.p_sweep(basis, approx, self.density, self.speeds),
                               approx.fit_error(table, self.aero["rfa_k_max"]), basis, table)

@@ -376,3 +376,19 @@ def robust_flutter_speed(basis: ModalBasis, rfa: RogerRFA, density: float, speed
     Vr, fr = pb.flutter_speed(delta_out) if np.isfinite(best_v) else (float("nan"), float("nan"))
     return RobustFlutter(structure, V0, f0, Vr, fr, delta_out, modes, u, bound, band_hz, controller is not None,
                          tuple(samples), pb.evaluations)
+
+
+def mu_curve(basis: ModalBasis, rfa: RogerRFA, density: float, speeds, U: Mapping[str, float], at, controller=None, *,
+             channels: Channels | None = None, band_hz=None, cap: float = 1.5) -> list[tuple[float, float, float]]:
+    """Lind and Brenner's mu against airspeed for the repeated real scalar: [(speed m/s, mu (1),
+    destabilising delta)] at each speed in ``at`` (below the nominal flutter speed). mu = 1 / the
+    smallest |delta| that puts a counted pole on the imaginary axis (0 where none does up to ``cap``);
+    the robust flutter speed is where mu reaches 1."""
+    speeds = _check(float(density), speeds, U, "repeated", band_hz)
+    _check_controller(controller, channels)
+    pb = Problem(basis, rfa, float(density), speeds, dict(U), controller, channels, band_hz)
+    out = []
+    for V in at:
+        d = pb.delta_margin(float(V), cap)
+        out.append((float(V), 0.0 if np.isinf(d) else 1 / abs(d), float(d)))
+    return out

@@ -106,14 +106,12 @@ def velocity_feedback(gain: float, dt: float = 0.0):
 
 @pytest.fixture(scope="module")
 def article_family(prm, nominal):
-    from rig.aero import gaf as gafs, ironbird, rfa as rfas, spline
+    from rig.aero import ironbird
 
     aero = ironbird.aero_parameters(prm.source)
     setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], [10.0, 20.0])
-    basis = ironbird.modal_basis(nominal, aero["max_mode_hz"])
-    motion = spline.box_motion(nominal.model, nominal.qpos_eq, setup.grid, basis.shapes)
-    table = gafs.generalized_forces(setup.grid, motion, setup.mach, setup.b_ref, setup.reduced_k, setup.qjj)
-    return basis, rfas.fit_roger(table, int(aero["rfa_lags"]), k_max=aero["rfa_k_max"]), rf.channels(nominal, basis), aero
+    basis, _, rfa = setup.aeroelastic(nominal)
+    return basis, rfa, rf.channels(nominal, basis), aero
 
 
 def test_article_margin_open_and_closed_loop(article_family):

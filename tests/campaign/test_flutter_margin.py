@@ -1,0 +1,81 @@
+"""``ironbird montecarlo --wind-tunnel``: the draws' flutter, the configurations' and the robust margin."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from rig.campaign import flutter_margin as fm
+
+
+def read(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--samples", "2", "--speed", "30"], "--speed goes with --wind-tunnel"),
+    (["--samples", "2", "--wind-tunnel"], "needs --speed"),
+    (["--samples", "2", "--wind-tunnel", "--speed", "500"], "--speed 500.0 m/s"),
+    (["--samples", "2", "--wind-tunnel", "--speed", "nan"], "--speed nan m/s"),
+])
+def test_wind_tunnel_montecarlo_refuses_bad_input_before_any_work(tmp_path, capsys, argv, needle):
+    from rig.experiments import montecarlo
+
+    out = tmp_path / "mc"
+    assert montecarlo.main(argv + ["--out", str(out)]) == 2
+    assert needle in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, configs):
+    from rig.model.configurations import random_configurations
+
+    spec = fm.FlutterMonteCarloSpec(out=tmp_path, samples=2, speed=30.5, draw_seed=7, config_ids=(0, 3), structures=("repeated",))
+    res = fm.run_flutter_montecarlo(spec)
+    rows = read(tmp_path / "montecarlo_flutter.csv")
+    assert tuple(rows[0]) == fm.DRAW_HEADER and len(rows) == 2 * len(fm.INSTABILITIES)
+    drawn = random_configurations(configs, prm, 2, 7)  # the Monte Carlo's own sampler, same seed
+    for r in rows:
+        bags = {b.wing: b for b in drawn[int(r["draw"])].sandbags}
+        assert float(r["left_mass_kg"]) == pytest.approx(bags["left"].mass if "left" in bags else 0.0)
+        assert (r["stable_at_speed"] == "True") == (r["flutter_speed_m_s"] == "" or float(r["flutter_speed_m_s"]) > 30.5)
+    wing = [float(r["flutter_speed_m_s"]) for r in rows if r["instability"] == "wing"]
+    assert all(float(r["flutter_frequency_hz"]) >= 2.0 for r in rows if r["instability"] == "wing")
+    summary = {r["instability"]: r for r in read(tmp_path / "montecarlo_flutter_summary.csv")}
+    assert float(summary["wing"]["p0_flutter_speed_m_s"]) == pytest.approx(min(wing), rel=1e-5)
+    assert float(summary["wing"]["fraction_stable_at_speed"]) == 1.0
+    robust = {r["instability"]: r for r in read(tmp_path / "robust_flutter.csv")}
+    cfg = {(r["config"], r["instability"]): float(r["flutter_speed_m_s"]) for r in read(tmp_path / "flutter_configurations.csv")}
+    for name, r in robust.items():
+        assert float(r["robust_speed_m_s"]) <= float(r["nominal_speed_m_s"])
+        assert float(r["nominal_speed_m_s"]) == pytest.approx(cfg[("0", name)], abs=0.01)  # the margin's nominal is cfg 0's p-method
+        low = min(cfg[("0", name)], cfg[("3", name)])
+        assert r["at_or_below_every_configuration"] == str(float(r["robust_speed_m_s"]) <= low)
+    assert res.robust[("wing", "repeated")].delta == 1.0  # every measured U is negative: the heavy side
+
+
+@pytest.fixture(scope="module")
+def seven(tmp_path_factory):
+    out = tmp_path_factory.mktemp("seven")
+    fm.run_flutter_montecarlo(fm.FlutterMonteCarloSpec(out=out, samples=5, speed=30.0))
+    return {(r["instability"], r["structure"]): r for r in read(out / "robust_flutter.csv")}
+
+
+@pytest.mark.slow
+def test_robust_margin_is_within_10_percent_of_the_lowest_configuration(seven):
+    for r in seven.values():
+        assert r["within_10pct_of_lowest"] == "True", r
+
+
+@pytest.mark.slow
+def test_independent_deltas_bound_the_wing_flutter_of_every_configuration(seven):
+    assert seven[("wing", "independent")]["at_or_below_every_configuration"] == "True"
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="README, the article in air: a frequency-only delta on the symmetric nominal "
+                   "cannot reach configuration 3's asymmetric coupling (wing) nor the sandbags' inertia on the pendulum (first)")
+@pytest.mark.parametrize("key", [("wing", "repeated"), ("first", "repeated"), ("first", "independent")])
+def test_robust_margin_at_or_below_every_configuration(seven, key):
+    assert seven[key]["at_or_below_every_configuration"] == "True"
