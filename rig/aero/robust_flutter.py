@@ -16,9 +16,9 @@ family is evaluated directly, so the linearisation buys nothing).
 
 Which modes carry a U: the table modes named in ``U`` (the thesis measured U on those six only).
 The six suspension modes and the modes above the table (``mode_13`` ...) stay nominal: the thesis
-gives no U for them, and a sandbag (up to 2.2 kg on a wing) hardly moves the pendulum frequencies
-of the suspended article while it does move its inertia and centre of gravity, which a
-frequency-only delta does not represent (the README's aero section shows what that costs).
+gives no U for them, and what a sandbag does to the suspended article's pendulum modes is to move
+its mass, inertia and centre of gravity, which a frequency-only delta does not represent (the
+README's aero section shows what that costs).
 
 Structures:
 
@@ -60,7 +60,7 @@ from scipy.optimize import minimize_scalar
 from rig.aero.rfa import RogerRFA
 from rig.aero.structure import ModalBasis
 
-WING_BAND_HZ = (2.0, np.inf)  # above every suspension mode (< 1 Hz), below the first elastic (5.3 Hz)
+WING_BAND_HZ = (2.0, np.inf)  # between the suspension's pendulum modes and the first elastic mode, as ironbird.mode_names
 STRUCTURES = ("repeated", "independent")
 AILERONS = ("aileron_left", "aileron_right")
 
