@@ -30,7 +30,8 @@ the thesis's measured U; repeated scalar and independent deltas), for the first 
 the wings' flutter (poles above 2 Hz); writes DIR/montecarlo_flutter.csv (per draw),
 DIR/montecarlo_flutter_summary.csv (fraction of draws stable at V m/s, flutter-speed percentiles,
 the margins), DIR/robust_flutter.csv (the margins against the configurations) and
-DIR/flutter_configurations.csv.
+DIR/flutter_configurations.csv. The loop arguments (--controllers, --signal, --workers, ...) do not
+apply to it.
 """
 
 from __future__ import annotations

@@ -327,8 +327,13 @@ def robust_flutter_speed(basis: ModalBasis, rfa: RogerRFA, density: float, speed
     ``U`` {mode name: U} (``rig.analysis.lft.measured_U()`` for the thesis's); ``controller`` and
     ``channels`` for the closed loop; ``structure`` "repeated" or "independent"; ``band_hz`` which
     poles count; ``n_delta`` grid points on [-1, 1] (repeated); ``tol`` m/s; ``sweeps`` coordinate
-    passes (independent). The speed is nan where nothing goes unstable in the grid."""
+    passes (independent). The speed is nan where nothing goes unstable in the grid.
+
+    For an article: ``basis, _, rfa = FlutterSetup.aeroelastic(article)`` (``rig.aero.ironbird``)
+    and ``channels = channels(article, basis)``."""
     speeds = _check(float(density), speeds, U, structure, band_hz)
+    if int(n_delta) != n_delta or n_delta < 3 or not tol > 0:
+        raise RobustFlutterError(f"n_delta {n_delta!r} / tol {tol!r}: need a whole n_delta >= 3 and tol > 0 (m/s)")
     pb = Problem(basis, rfa, float(density), speeds, dict(U), controller, channels, band_hz, tol)
     _check_controller(controller, channels)
     idx = uncertain_modes(basis, U)
