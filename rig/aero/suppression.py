@@ -5,10 +5,13 @@ Roger's lag states at the set airspeed) with the two aileron stingers' forces as
 four accelerometers' wing-normal accelerations (in/s^2) as outputs, put in the DAQ loop's
 discrete time as the rig runs it:
 
-- a zero-order hold over the 2 ms sample on the forces;
-- the command computed from the sample at t_k acts from t_k + 0.25 ms (the loop's computational
-  delay) and the accelerometers sampled at t_k see the force held since then, so the previous
-  command is a plant state: y_k = C x_k + D u_{k-1}, x_{k+1} = A x_k + B_1 u_{k-1} + B_2 u_k;
+- as ``rig.analysis.robustness.rig_loop`` models the rig's loop (the closed-loop check uses it):
+  a zero-order hold over the 2 ms sample on the forces, the command computed from the sample at
+  t_k acting from t_k + 0.25 ms (the computational delay), the amplifiers' current loop (800 Hz)
+  blending the previous command into each sample's force, the ADXL203's 50 Hz output filter per
+  sample; the previous two commands are plant states, and the accelerometers see the force held
+  as they are sampled (on the rig, modelling the delay turned a growing response at 39 m/s into
+  a decaying one: the accelerometers' mass-line feedthrough makes the loop sensitive to it);
 - a digital roll-off on the four accelerometer channels (second-order Butterworth at
   ``rolloff_hz``, 3 Hz: below every configuration's first elastic mode, 4.5-5.3 Hz), part of the
   controller: the instability is the suspension pendulum at about 0.7 Hz, the sandbags move the
@@ -47,10 +50,11 @@ ROLLOFF_HZ = 3.0
 
 @dataclass(frozen=True)
 class SampledPlant:
-    """The aeroelastic model at one airspeed in the loop's discrete time, states
-    [x_ae (the p-method's), u_prev (2,)]: x+ = A x + B u + Bw w, y = C x (in/s^2);
-    ``Bw`` (n, 4): every stinger's force as a disturbance (N), ``Cz`` (4, n): the stinger
-    attachments' vertical displacement (m)."""
+    """The aeroelastic model at one airspeed as the loop samples it, states
+    z_k = [x_k (the p-method's), s_{k-1} (4,), c_{k-1} (2,), c_{k-2} (2,)]: z+ = A z + B c,
+    s_k = C z (the accelerometers after the ADXL203 output filter, in/s^2), c the aileron force
+    commands (N); ``Bw`` (n, 4): every stinger's force, held over the sample, as a disturbance
+    (N); ``Cz`` (4, n): the stinger attachments' vertical displacement (m)."""
 
     A: np.ndarray
     B: np.ndarray
@@ -60,40 +64,80 @@ class SampledPlant:
     speed: float
 
 
-def _zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    n, k = B.shape
-    big = sla.expm(np.block([[A, B], [np.zeros((k, n + k))]]) * dt)
-    return big[:n, :n], big[:n, n:]
+class _Plant:
+    """The aeroelastic state space in the face ``rig.analysis.robustness.rig_loop`` reads."""
+
+    def __init__(self, ss):
+        self._ss = ss
+
+    def ss(self, inputs=None):
+        return self._ss
 
 
-def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt: float = DT,
-                  delay_s: float = COMPUTE_DELAY_S) -> SampledPlant:
-    """The configuration's aeroelastic model (``em.tm``: basis and Roger fit) at ``speed`` (m/s),
-    the command held from ``delay_s`` after the sample (the loop's computational delay)."""
+def aeroelastic_ss(em: emulation.EmulationModel, speed: float, density: float, stingers=AILERONS):
+    """Continuous state space of the configuration's aeroelastic model (``em.tm``: basis and
+    Roger fit) at ``speed`` (m/s): inputs the ``stingers``' forces (N, at the attachments),
+    outputs the four accelerometers' wing-normal acceleration (in/s^2), states the p-method's."""
+    import control
+
     tm = em.tm
     basis, rfa = tm.basis, tm.rfa
     m = basis.m
     A = rfa.state_matrix(basis, density, speed)
     q, r = 0.5 * density * speed ** 2, rfa.b_ref / speed
     Minv = np.linalg.inv(basis.M - q * r * r * rfa.A[2])
-    n = A.shape[0]
-    Bf = np.zeros((n, em.Bh.shape[1]))
-    Bf[m:2 * m] = Minv @ em.Bh
+    Bh = em.Bh[:, list(stingers)]
+    B = np.zeros((A.shape[0], Bh.shape[1]))
+    B[m:2 * m] = Minv @ Bh
     JP = em.Jy @ basis.shapes
-    C, D = JP @ A[m:2 * m], JP @ Minv @ em.Bh
-    Ad, Bd = _zoh(A, Bf, dt)
-    # The command computed at t_k acts from t_k + delay: the first ``delay`` of each sample still
-    # carries the previous command.
-    Ar, B_rest = _zoh(A, Bf, dt - delay_s)
-    B_prev = Bd - B_rest
-    ail = list(AILERONS)
-    Aa = np.block([[Ad, B_prev[:, ail]], [np.zeros((2, n + 2))]])
-    Ba = np.vstack([B_rest[:, ail], np.eye(2)])
-    Ca = np.hstack([C, D[:, ail]])
-    Bw = np.vstack([Bd, np.zeros((2, Bd.shape[1]))])
-    Cz = np.zeros((em.Bh.shape[1], n + 2))
-    Cz[:, :m] = em.Bh.T
-    return SampledPlant(Aa, Ba, Ca, Bw, Cz, float(speed))
+    return control.ss(A, B, JP @ A[m:2 * m], JP @ Minv @ Bh)
+
+
+def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt: float = DT,
+                  delay_s: float = COMPUTE_DELAY_S) -> SampledPlant:
+    """The design model at ``speed`` (m/s), sampled as ``rig.analysis.robustness.rig_loop`` models
+    the rig's loop: the command computed at t_k reaches the amplifiers ``delay_s`` later (shorter
+    than a sample), their current loop blends the previous command into each sample's mean force,
+    the ADXL203's output filter acts per sample on the acceleration at the sampling instant."""
+    from rig.analysis.robustness import AMPLIFIER_BANDWIDTH_HZ, amplifier_blend, held_input_split
+    from rig.hardware.accelerometers import BANDWIDTH_HZ
+
+    if not (0 <= delay_s < dt):
+        raise ValueError(f"command delay {delay_s!r} s: the design model needs 0 <= delay < one sample ({dt} s)")
+    P = aeroelastic_ss(em, speed, density, stingers=range(len(STINGERS)))
+    Ad, G_old, G_new = held_input_split(P, dt, delay_s)
+    C, D = np.asarray(P.C), np.asarray(P.D)
+    a = math.exp(-2 * math.pi * BANDWIDTH_HZ * dt)
+    g = amplifier_blend(AMPLIFIER_BANDWIDTH_HZ, dt)
+    ail, ny = list(AILERONS), C.shape[0]
+    nx = Ad.shape[0]
+    ix, isx = slice(0, nx), slice(nx, nx + ny)
+    ic1, ic2 = slice(nx + ny, nx + ny + 2), slice(nx + ny + 2, nx + ny + 4)
+    n = nx + ny + 4
+    A, B = np.zeros((n, n)), np.zeros((n, 2))
+    # Over [0, delay) the force of c_{k-1} (blended with c_{k-2}), over [delay, dt) that of c_k (with c_{k-1}).
+    A[ix, ix] = Ad
+    A[ix, ic1] = (1 - g) * G_old[:, ail] + g * G_new[:, ail]
+    A[ix, ic2] = g * G_old[:, ail]
+    B[ix] = (1 - g) * G_new[:, ail]
+    # s_k = a s_{k-1} + (1 - a)(C x_k + D f), f the force held as the sample is taken.
+    Cs = np.zeros((ny, n))
+    Cs[:, ix], Cs[:, isx] = (1 - a) * C, a * np.eye(ny)
+    Cs[:, ic1], Cs[:, ic2] = (1 - a) * (1 - g) * D[:, ail], (1 - a) * g * D[:, ail]
+    A[isx] = Cs
+    B[ic1] = np.eye(2)
+    A[ic2, ic1] = np.eye(2)
+    Bw = np.zeros((n, len(STINGERS)))
+    Bw[ix] = G_old + G_new
+    Cz = np.zeros((len(STINGERS), n))
+    Cz[:, :em.tm.basis.m] = em.Bh.T
+    return SampledPlant(A, B, Cs, Bw, Cz, float(speed))
+
+
+def _zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    n, k = B.shape
+    big = sla.expm(np.block([[A, B], [np.zeros((k, n + k))]]) * dt)
+    return big[:n, :n], big[:n, n:]
 
 
 def rolloff(corner_hz: float, channels: int = 4, dt: float = DT) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -143,12 +187,13 @@ def lqg(em: emulation.EmulationModel, speed: float, density: float, *, rolloff_h
 
 
 def closed_loop_poles(em: emulation.EmulationModel, speed: float, density: float, controller) -> np.ndarray:
-    """Continuous-equivalent poles (1/s) of the sampled loop: the configuration's aeroelastic
-    model at ``speed`` closed with a discrete ``controller`` (A, B, C, D; 4 in, 2 out)."""
-    p = sampled_plant(em, speed, density)
-    Ac, Bc, Cc, Dc = controller.A, controller.B, controller.C, controller.D
-    Acl = np.block([[p.A + p.B @ Dc @ p.C, p.B @ Cc], [Bc @ p.C, Ac]])
-    return _continuous(np.linalg.eigvals(Acl))
+    """Continuous-equivalent poles (1/s) of the rig's sampled loop (``rig.analysis.robustness.rig_loop``:
+    hold, command delay, current loop, ADXL203 filter) on the configuration's aeroelastic model at
+    ``speed`` with a ``DiscreteController`` (4 in, 2 out)."""
+    from rig.analysis.robustness import rig_loop
+
+    loop = rig_loop(_Plant(aeroelastic_ss(em, speed, density)), controller)
+    return _continuous(np.linalg.eigvals(loop.A))
 
 
 def _continuous(z: np.ndarray) -> np.ndarray:

@@ -22,15 +22,22 @@ def test_the_sampled_design_model_flutters_where_the_p_method_does(emulation_mod
     assert f == pytest.approx(0.70, abs=0.02)
 
 
-def test_the_command_delay_splits_the_sample(emulation_model):
+def test_the_design_model_is_the_rig_loops_sampling(emulation_model):
+    """The design model closed with a controller gives the same loop poles as rig_loop's."""
+    from rig.analysis.robustness import rig_loop
+    from rig.experiment import demo_velocity_feedback
+
     em, aero = emulation_model
-    now = S.sampled_plant(em, 30.0, aero["density"], delay_s=0.0)
-    late = S.sampled_plant(em, 30.0, aero["density"])
-    whole = S.sampled_plant(em, 30.0, aero["density"], delay_s=S.DT)
-    n = now.A.shape[0] - 2
-    np.testing.assert_allclose(now.A[:n, n:], 0.0, atol=1e-15)  # no previous command in the state's update
-    np.testing.assert_allclose(whole.B[:n], 0.0, atol=1e-15)  # a whole sample late: all of it next sample
-    np.testing.assert_allclose(late.A[:n, n:] + late.B[:n], now.B[:n], rtol=1e-9, atol=1e-18)
+    rho, U = aero["density"], 28.0
+    ctrl = demo_velocity_feedback()
+    p = S.sampled_plant(em, U, rho)
+    Acl = np.block([[p.A + p.B @ ctrl.D @ p.C, p.B @ ctrl.C], [ctrl.B @ p.C, ctrl.A]])
+    mine = np.sort_complex(np.linalg.eigvals(Acl))
+    ref = np.sort_complex(np.linalg.eigvals(rig_loop(S._Plant(S.aeroelastic_ss(em, U, rho)), ctrl).A))
+    big = lambda z: np.sort(np.abs(z[np.abs(z) > 1e-6]))  # noqa: E731  (the command queues differ in length)
+    np.testing.assert_allclose(big(mine), big(ref), rtol=1e-9)
+    with pytest.raises(ValueError, match="delay"):
+        S.sampled_plant(em, U, rho, delay_s=S.DT)
 
 
 def test_fs_lqg_stabilises_the_model_above_its_flutter_speed(emulation_model):
