@@ -24,8 +24,13 @@ the outcome: the state cost is the four stinger attachments' vertical displaceme
 armature's half stroke (6.35 mm), the control cost the aileron force over the calibrated range's
 top (4.75 N at 5 V). The Kalman filter's process noise is a 0.75 N force error on every stinger
 (the 1 V gust burst's force, unknown to the controller), its measurement noise the thesis's
-accelerometer covariance. The design airspeed is the test's (``schedule``: the law is redesigned at
+accelerometer covariance. The design airspeed is the test's (``scheduled``: the law is redesigned at
 each tunnel speed, gain scheduling on dynamic pressure as flight flutter-suppression systems do).
+
+``hinf`` is the robust design (FS-Hinf): discrete H-infinity on the same plant and weights with
+the thesis's modal-delta channel added (each table mode's stiffness w_k^2 (1 + 2 U_k delta), the
+measured U), designed on the nominal configuration only, so the sandbags are uncertainty to it.
+``FS-LQG-nominal`` is FS-LQG on the nominal configuration, the comparison without the delta.
 """
 
 from __future__ import annotations
@@ -149,41 +154,146 @@ def rolloff(corner_hz: float, channels: int = 4, dt: float = DT) -> tuple[np.nda
     return Ad, Bd, np.kron(np.eye(channels), np.array([[1.0, 0.0]]))
 
 
-def lqg(em: emulation.EmulationModel, speed: float, density: float, *, rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-LQG"):
-    """The FS-LQG law at ``speed`` (m/s): a ``DiscreteController`` (4 accelerometers in in/s^2,
-    the two aileron forces out in N, 500 Hz) = roll-off, then the filter-form LQG."""
-    from rig.experiment import DiscreteController
+@dataclass(frozen=True)
+class DesignPlant:
+    """The sampled plant behind the roll-off: states [z (``SampledPlant``), the roll-off's];
+    the measurement is the rolled-off accelerometers, ``Cy_raw`` the accelerometers before it
+    (rows over the same states), ``filter`` the roll-off's (A, B, C)."""
 
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    Bw: np.ndarray
+    Cz: np.ndarray
+    Bf_raw: np.ndarray
+    filter: tuple
+
+
+def design_plant(em: emulation.EmulationModel, speed: float, density: float, rolloff_hz: float = ROLLOFF_HZ) -> DesignPlant:
     if not (math.isfinite(speed) and speed > 0):
-        raise ValueError(f"FS-LQG design speed {speed!r} m/s: must be finite and positive")
+        raise ValueError(f"flutter-suppression design speed {speed!r} m/s: must be finite and positive")
     p = sampled_plant(em, speed, density)
     Af, Bf, Cf = rolloff(rolloff_hz)
     na, nf = p.A.shape[0], Af.shape[0]
-    # The design plant sees the rolled-off measurement.
     A = np.block([[p.A, np.zeros((na, nf))], [Bf @ p.C, Af]])
     B = np.vstack([p.B, np.zeros((nf, 2))])
     C = np.hstack([np.zeros((p.C.shape[0], na)), Cf])
     Bw = np.vstack([p.Bw, np.zeros((nf, p.Bw.shape[1]))])
     Cz = np.hstack([p.Cz, np.zeros((p.Cz.shape[0], nf))])
+    Bf_raw = np.vstack([np.zeros((na, Bf.shape[1])), Bf])  # a signal added to the raw accelerometers
+    return DesignPlant(A, B, C, Bw, Cz, Bf_raw, (Af, Bf, Cf))
+
+
+def _behind_rolloff(dp: DesignPlant, Ak, Bk, Ck, Dk, name: str):
+    """The controller the loop runs: the roll-off (computed from the raw accelerometers), then
+    the law (Ak, Bk, Ck, Dk) on the rolled-off signal."""
+    from rig.experiment import DiscreteController
+
+    Af, Bf, Cf = dp.filter
+    nf, nk = Af.shape[0], Ak.shape[0]
+    Ac = np.block([[Af, np.zeros((nf, nk))], [Bk @ Cf, Ak]])
+    Bc = np.vstack([Bf, np.zeros((nk, Bf.shape[1]))])
+    Cc = np.hstack([Dk @ Cf, Ck])
+    return DiscreteController(Ac, Bc, Cc, np.zeros((2, Bf.shape[1])), DT, name=name, output_unit="N")
+
+
+def lqg(em: emulation.EmulationModel, speed: float, density: float, *, rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-LQG"):
+    """The FS-LQG law at ``speed`` (m/s): a ``DiscreteController`` (4 accelerometers in in/s^2,
+    the two aileron forces out in N, 500 Hz) = roll-off, then the filter-form LQG."""
+    dp = design_plant(em, speed, density, rolloff_hz)
+    A, B, C = dp.A, dp.B, dp.C
     N = A.shape[0]
-    Q = Cz.T @ Cz / HALF_STROKE_M ** 2
+    Q = dp.Cz.T @ dp.Cz / HALF_STROKE_M ** 2
     R = np.eye(2) / FORCE_RANGE_N ** 2
     P = sla.solve_discrete_are(A, B, Q, R)
     K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
-    W = FORCE_ERROR_N ** 2 * Bw @ Bw.T
+    W = FORCE_ERROR_N ** 2 * dp.Bw @ dp.Bw.T
     W = W + 1e-9 * np.trace(W) / N * np.eye(N)  # keeps the filter's Riccati equation regular
     V = emulation.accelerometer_noise_in_s2()
     Pf = sla.solve_discrete_are(A.T, C.T, W, V)
     L = Pf @ C.T @ np.linalg.inv(C @ Pf @ C.T + V)
     I = np.eye(N)
     # Filter form: x_k|k = x_k|k-1 + L (yf_k - C x_k|k-1), u_k = -K x_k|k, x_k+1|k = A x_k|k + B u_k.
-    Ak, Bk, Ck, Dk = (A - B @ K) @ (I - L @ C), (A - B @ K) @ L, -K @ (I - L @ C), -K @ L
-    # In series behind the roll-off, which the controller computes from the raw accelerometers.
-    nk = Ak.shape[0]
-    Ac = np.block([[Af, np.zeros((nf, nk))], [Bk @ Cf, Ak]])
-    Bc = np.vstack([Bf, np.zeros((nk, Bf.shape[1]))])
-    Cc = np.hstack([Dk @ Cf, Ck])
-    return DiscreteController(Ac, Bc, Cc, np.zeros((2, Bf.shape[1])), DT, name=name, output_unit="N")
+    return _behind_rolloff(dp, (A - B @ K) @ (I - L @ C), (A - B @ K) @ L, -K @ (I - L @ C), -K @ L, name)
+
+
+def delta_channel(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float], n_states: int):
+    """(B_d (n, k), C_d (k, n)) of the modal-delta LFT on the design plant's states: each table
+    mode's stiffness w_k^2 (1 + 2 U_k delta) (``rig.analysis.lft``'s linearisation, stiffness
+    part), split symmetrically, z_k = sqrt(2 |U_k|) w_k eta_k, its force
+    -sign(U_k) sqrt(2 |U_k|) w_k w_k' on the mode, held over the sample as the forces are."""
+    import control
+    from rig.analysis.robustness import held_input_split
+
+    basis = em.tm.basis
+    names = [n for n in U if n in basis.names]
+    idx = [basis.names.index(n) for n in names]
+    u = np.array([U[n] for n in names])
+    w = np.sqrt(np.diag(basis.K)[idx])
+    gain = np.sqrt(2 * np.abs(u)) * w
+    ss = aeroelastic_ss(em, speed, density)
+    A = np.asarray(ss.A)
+    m = basis.m
+    q, r = 0.5 * density * speed ** 2, em.tm.rfa.b_ref / speed
+    Minv = np.linalg.inv(basis.M - q * r * r * em.tm.rfa.A[2])
+    Bc = np.zeros((A.shape[0], len(idx)))
+    Bc[m:2 * m] = -Minv[:, idx] * (np.sign(u) * gain)
+    _, G_old, G_new = held_input_split(control.ss(A, Bc, np.zeros((1, A.shape[0])), np.zeros((1, len(idx)))), DT, 0.0)
+    Bd = np.zeros((n_states, len(idx)))
+    Bd[:A.shape[0]] = G_old + G_new
+    Cd = np.zeros((len(idx), n_states))
+    Cd[np.arange(len(idx)), idx] = gain
+    return Bd, Cd
+
+
+def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float] | None = None, *,
+         rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-Hinf", margin: float = 1.2, noise_at_output: float = 0.01):
+    """The FS-Hinf law at ``speed`` (m/s): discrete H-infinity (slycot SB10DD, the central
+    controller at ``margin`` x the least gamma found by bisection) on the design plant with the
+    modal-delta channel of the thesis's measured U (the sandbag uncertainty) beside FS-LQG's
+    weights (stroke, force range, force error, accelerometer noise), then the roll-off in front.
+    ``noise_at_output``: the share of the accelerometer noise also added behind the roll-off
+    (SB10DD needs a full-rank measurement noise; the roll-off would otherwise filter all of it).
+    Returns (controller, gamma)."""
+    from slycot import sb10dd
+
+    from rig.analysis.lft import measured_U
+
+    U = measured_U() if U is None else U
+    dp = design_plant(em, speed, density, rolloff_hz)
+    n = dp.A.shape[0]
+    Bd, Cd = delta_channel(em, speed, density, U, n)
+    nd = Bd.shape[1]
+    Vh = np.linalg.cholesky(emulation.accelerometer_noise_in_s2())
+    # inputs [w_delta, stinger force errors (4), accelerometer noise (4), u (2)];
+    # outputs [z_delta, displacement / half stroke (4), u / force range (2), measurement (4)].
+    B = np.hstack([Bd, FORCE_ERROR_N * dp.Bw, dp.Bf_raw @ Vh, dp.B])
+    C = np.vstack([Cd, dp.Cz / HALF_STROKE_M, np.zeros((2, n)), dp.C])
+    D = np.zeros((C.shape[0], B.shape[1]))
+    D[nd + 4:nd + 6, -2:] = np.eye(2) / FORCE_RANGE_N
+    D[-4:, nd + 4:nd + 8] = noise_at_output * Vh
+
+    def attempt(gamma: float):
+        try:
+            _, Ak, Bk, Ck, Dk, *_ = sb10dd(n, B.shape[1], C.shape[0], 2, 4, gamma, dp.A, B, C, D)
+        except Exception:  # SlycotArithmeticError: not admissible at this gamma
+            return None
+        Acl = np.block([[dp.A + dp.B @ Dk @ dp.C, dp.B @ Ck], [Bk @ dp.C, Ak]])
+        return (Ak, Bk, Ck, Dk) if np.max(np.abs(np.linalg.eigvals(Acl))) < 1 else None
+
+    hi = next((g for g in np.geomspace(1e2, 1e7, 11) if attempt(g) is not None), None)
+    if hi is None:
+        raise ValueError(f"{name} at {speed:g} m/s: no admissible H-infinity controller up to gamma = 1e7")
+    lo = hi / np.sqrt(10)
+    while hi / lo > 1.02:
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if attempt(mid) is None else (lo, mid)
+    K = attempt(margin * hi)
+    g = margin * hi
+    while K is None:  # near the optimum the test is not monotone
+        g *= 1.1
+        K = attempt(g)
+    return _behind_rolloff(dp, *K, name), float(g)
 
 
 def closed_loop_poles(em: emulation.EmulationModel, speed: float, density: float, controller) -> np.ndarray:
@@ -227,7 +337,7 @@ def closed_loop_flutter(em: emulation.EmulationModel, density: float, speeds, de
     return None, None
 
 
-NAMES = ("FS-LQG", "FS-LQG-nominal")
+NAMES = ("FS-LQG", "FS-LQG-nominal", "FS-Hinf")
 
 
 class Superposed:
@@ -261,10 +371,13 @@ class Superposed:
 
 def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel | None, density: float):
     """speed -> the named suppression law at that speed: ``FS-LQG`` on the tested
-    configuration's own model ``em``, ``FS-LQG-nominal`` on ``nominal`` (configuration 0's)."""
+    configuration's own model ``em``; ``FS-LQG-nominal`` and the robust ``FS-Hinf`` on
+    ``nominal`` (configuration 0's: the design does not know the sandbags)."""
     if name not in NAMES:
         raise ValueError(f"suppression controller {name!r}: expected one of {', '.join(NAMES)}")
     model = em if name == "FS-LQG" else nominal
     if model is None:
         raise ValueError(f"{name}: needs the nominal configuration's model")
+    if name == "FS-Hinf":
+        return lambda U: hinf(model, float(U), density, name=name)[0]
     return lambda U: lqg(model, float(U), density, name=name)

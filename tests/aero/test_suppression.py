@@ -77,3 +77,14 @@ def test_unknown_suppression_name_refused(emulation_model):
     em, aero = emulation_model
     with pytest.raises(ValueError, match="FS-LQG"):
         S.scheduled("FS-PID", em, em, aero["density"])
+
+
+def test_fs_hinf_stabilises_the_model_above_its_flutter_speed(emulation_model):
+    em, aero = emulation_model
+    rho = aero["density"]
+    U = 1.2 * _open_loop_flutter(em, rho)
+    ctrl, gamma = S.hinf(em, U, rho)
+    assert np.isfinite(gamma) and gamma > 0
+    assert S.growth(S.closed_loop_poles(em, U, rho, ctrl))[0] < 0
+    Bd, Cd = S.delta_channel(em, U, rho, {"bending_1_sym": -0.1, "not_a_mode": 0.5}, S.sampled_plant(em, U, rho).A.shape[0])
+    assert Bd.shape[1] == Cd.shape[0] == 1  # modes the basis lacks are skipped
