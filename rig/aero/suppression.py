@@ -246,12 +246,27 @@ def delta_channel(em: emulation.EmulationModel, speed: float, density: float, U:
     return Bd, Cd
 
 
+def _lead_weight(corner_hz: float, top_hz: float, gain: float):
+    """(A, B, C, D) of the discrete weight gain (1 + s / w1) / (1 + s / w2) on both aileron
+    commands, w1 = 2 pi corner_hz, w2 = 2 pi top_hz (ZOH)."""
+    w1, w2 = 2 * math.pi * corner_hz, 2 * math.pi * top_hz
+    k = gain * w2 / w1  # W = k + k (w1 - w2) / (s + w2)
+    Ad, Bd = _zoh(np.array([[-w2]]), np.array([[1.0]]), DT)
+    I = np.eye(2)
+    return np.kron(I, Ad), np.kron(I, Bd), np.kron(I, [[k * (w1 - w2)]]), k * I
+
+
 def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float] | None = None, *,
-         rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-Hinf", margin: float = 1.2, noise_at_output: float = 0.01):
+         rolloff_hz: float = ROLLOFF_HZ, name: str = "FS-Hinf", margin: float = 1.2, noise_at_output: float = 0.01,
+         output_rolloff_hz: float | None = 10.0):
     """The FS-Hinf law at ``speed`` (m/s): discrete H-infinity (slycot SB10DD, the central
     controller at ``margin`` x the least gamma found by bisection) on the design plant with the
     modal-delta channel of the thesis's measured U (the sandbag uncertainty) beside FS-LQG's
-    weights (stroke, force range, force error, accelerometer noise), then the roll-off in front.
+    weights (stroke, force range, force error, accelerometer noise), the force range's weight
+    rising tenfold above the design model's top mode (the unmodelled modes above it), then the
+    roll-off in front and, as the thesis did after its H-infinity synthesis, a second-order roll-off
+    on the commands at ``output_rolloff_hz`` (10 Hz: the synthesis alone left gain at the article's
+    90 Hz modes, above the design model, and the rig's interlock stopped it on them).
     ``noise_at_output``: the share of the accelerometer noise also added behind the roll-off
     (SB10DD needs a full-rank measurement noise; the roll-off would otherwise filter all of it).
     Returns (controller, gamma)."""
@@ -261,24 +276,35 @@ def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str
 
     U = measured_U() if U is None else U
     dp = design_plant(em, speed, density, rolloff_hz)
-    n = dp.A.shape[0]
-    Bd, Cd = delta_channel(em, speed, density, U, n)
+    n0 = dp.A.shape[0]
+    Bd, Cd = delta_channel(em, speed, density, U, n0)
     nd = Bd.shape[1]
     Vh = np.linalg.cholesky(emulation.accelerometer_noise_in_s2())
+    # The control weight: 1 / force range up to the model's top mode, rising 10x above it
+    # (the modes above [aero] max_mode_hz are not in the design model: unmodelled dynamics).
+    top_hz = float(np.max(em.tm.basis.frequencies_hz))
+    Aw, Bw_, Cw, Dw = _lead_weight(top_hz, 10 * top_hz, 1 / FORCE_RANGE_N)
+    nw = Aw.shape[0]
+    n = n0 + nw
+    A = np.block([[dp.A, np.zeros((n0, nw))], [np.zeros((nw, n0)), Aw]])
+    Bu = np.vstack([dp.B, Bw_])
+    pad = lambda M: np.vstack([M, np.zeros((nw, M.shape[1]))])  # noqa: E731
     # inputs [w_delta, stinger force errors (4), accelerometer noise (4), u (2)];
-    # outputs [z_delta, displacement / half stroke (4), u / force range (2), measurement (4)].
-    B = np.hstack([Bd, FORCE_ERROR_N * dp.Bw, dp.Bf_raw @ Vh, dp.B])
-    C = np.vstack([Cd, dp.Cz / HALF_STROKE_M, np.zeros((2, n)), dp.C])
+    # outputs [z_delta, displacement / half stroke (4), weighted u (2), measurement (4)].
+    B = np.hstack([pad(Bd), pad(FORCE_ERROR_N * dp.Bw), pad(dp.Bf_raw @ Vh), Bu])
+    wide = lambda M: np.hstack([M, np.zeros((M.shape[0], nw))])  # noqa: E731
+    C = np.vstack([wide(Cd), wide(dp.Cz / HALF_STROKE_M), np.hstack([np.zeros((2, n0)), Cw]), wide(dp.C)])
     D = np.zeros((C.shape[0], B.shape[1]))
-    D[nd + 4:nd + 6, -2:] = np.eye(2) / FORCE_RANGE_N
+    D[nd + 4:nd + 6, -2:] = Dw
     D[-4:, nd + 4:nd + 8] = noise_at_output * Vh
+    Cy, By = C[-4:], Bu
 
     def attempt(gamma: float):
         try:
-            _, Ak, Bk, Ck, Dk, *_ = sb10dd(n, B.shape[1], C.shape[0], 2, 4, gamma, dp.A, B, C, D)
+            _, Ak, Bk, Ck, Dk, *_ = sb10dd(n, B.shape[1], C.shape[0], 2, 4, gamma, A, B, C, D)
         except Exception:  # SlycotArithmeticError: not admissible at this gamma
             return None
-        Acl = np.block([[dp.A + dp.B @ Dk @ dp.C, dp.B @ Ck], [Bk @ dp.C, Ak]])
+        Acl = np.block([[A + By @ Dk @ Cy, By @ Ck], [Bk @ Cy, Ak]])
         return (Ak, Bk, Ck, Dk) if np.max(np.abs(np.linalg.eigvals(Acl))) < 1 else None
 
     hi = next((g for g in np.geomspace(1e2, 1e7, 11) if attempt(g) is not None), None)
@@ -293,7 +319,18 @@ def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str
     while K is None:  # near the optimum the test is not monotone
         g *= 1.1
         K = attempt(g)
-    return _behind_rolloff(dp, *K, name), float(g)
+    law = _behind_rolloff(dp, *K, name)
+    if output_rolloff_hz is None:
+        return law, float(g)
+    # The thesis's practice for its H-infinity design: a roll-off added after the synthesis.
+    Ao, Bo, Co = rolloff(output_rolloff_hz, channels=2)
+    no, nl = Ao.shape[0], law.A.shape[0]
+    from rig.experiment import DiscreteController
+
+    Ac = np.block([[law.A, np.zeros((nl, no))], [Bo @ law.C, Ao]])
+    Bc = np.vstack([law.B, Bo @ law.D])
+    return DiscreteController(Ac, Bc, np.hstack([np.zeros((2, nl)), Co]), np.zeros((2, law.B.shape[1])), DT,
+                              name=name, output_unit="N"), float(g)
 
 
 def closed_loop_poles(em: emulation.EmulationModel, speed: float, density: float, controller) -> np.ndarray:
