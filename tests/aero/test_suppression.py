@@ -88,3 +88,16 @@ def test_fs_hinf_stabilises_the_model_above_its_flutter_speed(emulation_model):
     assert S.growth(S.closed_loop_poles(em, U, rho, ctrl))[0] < 0
     Bd, Cd = S.delta_channel(em, U, rho, {"bending_1_sym": -0.1, "not_a_mode": 0.5}, S.sampled_plant(em, U, rho).A.shape[0])
     assert Bd.shape[1] == Cd.shape[0] == 1  # modes the basis lacks are skipped
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["FS-LQG", "FS-Hinf"])
+def test_suppression_on_the_rig_decays_at_1p2_times_the_open_loop_flutter_speed(tmp_path, law):
+    """The issue's floor: +20 % on the flutter speed; the tunnel run at 1.2 V_f (configuration 0, truth) decays."""
+    from rig.aero import wind_tunnel as wt
+
+    v_f = 31.13  # the p-method's first crossing, configuration 0 (README, The article in air)
+    test = wt.run_wind_tunnel(0, [1.2 * v_f], tmp_path, controller=law, decay_s=20.0)
+    (r,) = test.results
+    assert r.status == "decaying" and r.growth_rate < 0, (r.status, r.growth_rate)
+    assert test.watched.speed == pytest.approx(v_f, rel=2e-3)
