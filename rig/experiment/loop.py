@@ -59,7 +59,7 @@ from mujoco import rollout as mj_rollout
 from rig.experiment import mujoco_warnings
 from rig.experiment.controller import check_controller, drives_all_stingers
 from rig.experiment.errors import RigInputError
-from rig.experiment.interlock import Interlock, InterlockTrip
+from rig.experiment.interlock import Interlock, InterlockTrip, growth_metadata
 from rig.experiment.record import POSE_RATE_HZ, Disturbance, Measurement, Run, RunRecorder
 from rig.hardware import accelerometers, actuators, daq
 from rig.hardware.daq import CONTROL_AO, DISTURBANCE_AO
@@ -232,6 +232,7 @@ class Rig:
             "interlock_saturation_s": self.interlock.saturation_s, "interlock_saturation_window_s": self.interlock.saturation_window_s,
             "interlock_stroke_hits": self.interlock.stroke_hits,
             "stroke_hits": monitor.hits.tolist(),
+            **growth_metadata(self.interlock, monitor),
             "control_signal": "open-loop volts" if control_volts is not None else "none",
         }
         if hook is not None:
