@@ -61,17 +61,22 @@ APPLY = ("stingers", "ideal", "distributed")
 FORCE_ERROR_N = 0.25  # the process noise: one deadzone's force (1 N/V x 0.25 V) per stinger
 
 
-def stinger_jacobian(model: mujoco.MjModel, qpos: np.ndarray) -> np.ndarray:
-    """(nv, 4): the generalised force per newton pushed up (world z, the stingers' axis) at each
-    stinger's attachment site, J_att^T z, from ``mj_jac`` at ``qpos``."""
+def stinger_jacobian(model: mujoco.MjModel, qpos: np.ndarray, extra_sites=()) -> np.ndarray:
+    """(nv, 4 + len(extra_sites)): the generalised force per newton pushed up (world z, the
+    stingers' axis) at each stinger's attachment site, J_att^T z, from ``mj_jac`` at ``qpos``;
+    then at each of ``extra_sites`` (site names: the force points of a rig with more stingers)."""
+    sites = [f"{name}_attach" for name in STINGERS] + list(extra_sites)
+    for name in extra_sites:
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name) < 0:
+            raise ValueError(f"extra force point {name!r}: no such site in the model")
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-    out = np.zeros((model.nv, len(STINGERS)))
-    for j, name in enumerate(STINGERS):
-        site = model.site(f"{name}_attach")
+    out = np.zeros((model.nv, len(sites)))
+    for j, name in enumerate(sites):
+        site = model.site(name)
         mujoco.mj_jac(model, data, jp, jr, data.site_xpos[site.id], site.bodyid[0])
         out[:, j] = jp[2]
     return out
@@ -157,7 +162,8 @@ def accelerometer_noise_in_s2() -> np.ndarray:
 @dataclass(frozen=True)
 class EmulationModel:
     """One configuration's emulator data: the tunnel model ``tm`` (basis, RFAs, box forces),
-    ``Batt`` (nv, 4) the attachment sites' J^T z, ``Bh`` (m, 4) = Phi^T Batt, ``Jy`` (4, nv) the
+    ``Batt`` (nv, p) the force points' J^T z (the four stingers' attachment sites in AO order,
+    then any extra force points), ``Bh`` (m, p) = Phi^T Batt, ``Jy`` (4, nv) the
     accelerometers' output matrix (in/s^2 per qacc), ``noise`` (4, 4) (in/s^2)^2."""
 
     tm: tunnel.TunnelModel
@@ -170,10 +176,13 @@ class EmulationModel:
         return reduction_matrix(self.Bh, match_rows(self.tm.basis.names, match))
 
 
-def build(tm: tunnel.TunnelModel, article) -> EmulationModel:
+def build(tm: tunnel.TunnelModel, article, extra_sites=()) -> EmulationModel:
+    """The emulator's data; ``extra_sites``: more force points than the four stingers (site
+    names, pushed along world z like the stingers; a rig with more shakers), usable only as
+    ideal forces (``Emulator(apply="ideal")`` and the breakdown's reduction rows)."""
     from rig.analysis.modal_model import output_matrix
 
-    Batt = stinger_jacobian(article.model, article.qpos_eq)
+    Batt = stinger_jacobian(article.model, article.qpos_eq, extra_sites)
     return EmulationModel(tm, Batt, tm.basis.shapes.T @ Batt, output_matrix(article.model, article.qpos_eq),
                           accelerometer_noise_in_s2())
 
@@ -202,6 +211,9 @@ class Emulator:
                  apply: str = "stingers", excitation_n: np.ndarray | None = None, delay_substeps: int = 1, substeps: int = 8):
         if state not in STATES or apply not in APPLY:
             raise ValueError(f"emulator state {state!r} / apply {apply!r}: expected {STATES} / {APPLY}")
+        if em.Batt.shape[1] != len(STINGERS) and apply == "stingers":
+            raise ValueError(f"emulator with {em.Batt.shape[1]} force points: the rig drives {len(STINGERS)} stingers; "
+                             "extra force points exist only as ideal forces (apply='ideal')")
         if not (np.isfinite(speed) and speed > 0 and np.isfinite(density) and density > 0):
             raise ValueError(f"emulator speed {speed!r} m/s, density {density!r} kg/m^3: must be finite and positive")
         self.em, self.speed, self.density = em, float(speed), float(density)
@@ -323,6 +335,7 @@ def as_hook(emulator: Emulator):
     view.reset = emulator.hook_reset
     view.apply = emulator.apply
     view.every_substep = emulator.every_substep
+    view.reads_sensors = False  # the state (qpos, qvel, qacc) only: the loop may skip the sensors between samples
     view.name = emulator.name
     return view
 

@@ -53,7 +53,7 @@ class Bench:
     the pre-test root, the burst."""
 
     def __init__(self, config: int, *, match: str = "suspension", density: float | None = None, decay_s: float = wt.DECAY_S,
-                 seed: int = 1, parameters=None, configurations=None):
+                 seed: int = 1, parameters=None, configurations=None, extra_sites=()):
         import rig
         from rig.model import params as pm
 
@@ -64,7 +64,7 @@ class Bench:
         setup = ironbird.FlutterSetup(prm, aero, aero["mach"], self.density, speeds, configurations)
         self.article = rig.build_article(prm, setup.configuration(config))
         self.tm = tunnel.build(setup, config, self.article)
-        self.em = emulation.build(self.tm, self.article)
+        self.em = emulation.build(self.tm, self.article, extra_sites)
         self.sweep = rfas.p_sweep(self.tm.basis, self.tm.rfa, self.density, speeds)
         self.watched = self.sweep.first
         self.config, self.match, self.decay_s, self.seed = config, match, decay_s, seed
@@ -143,8 +143,19 @@ class Bench:
 def error_breakdown(configs, out: Path | None = None, *, match: str = "suspension", variants=VARIANTS, progress=None, **bench):
     """The breakdown table over ``configs``: rows (config, match, variant, speed, frequency,
     errors against the truth run's, speeds run); written to ``out/emulation_error.csv`` and
-    ``.md`` when ``out`` is given."""
+    ``.md`` when ``out`` is given. ``bench``: ``Bench``'s options; with ``extra_sites`` (more
+    force points, ideal forces only) the variants that drive the four stingers are refused and
+    the match column reads e.g. ``suspension, 8 points``."""
     rows = []
+    extra = bench.get("extra_sites", ())
+    label = f"{match}, {4 + len(extra)} points" if extra else match
+    driven = [v for v in variants if v in ("emulated, true state", "emulated")]
+    if extra and driven:
+        raise ValueError(f"variants {driven}: with extra force points {tuple(extra)} only the ideal-force variants run "
+                         "(the rig drives four stingers)")
+    unknown = [v for v in variants if v not in VARIANTS]
+    if unknown:
+        raise ValueError(f"variants {unknown}: expected some of {VARIANTS}")
     for c in configs:
         b = Bench(c, match=match, **bench)
         truth = None
@@ -154,7 +165,7 @@ def error_breakdown(configs, out: Path | None = None, *, match: str = "suspensio
                 truth = r
             es = 100 * (r.speed / truth.speed - 1) if r.speed and truth and truth.speed else None
             ef = 100 * (r.frequency_hz / truth.frequency_hz - 1) if r.speed and truth and truth.speed else None
-            rows.append((c, match, v, r.speed, r.frequency_hz, es, ef, len(r.points)))
+            rows.append((c, label, v, r.speed, r.frequency_hz, es, ef, len(r.points)))
     if out is not None:
         write_tables(rows, Path(out))
     return rows

@@ -124,3 +124,41 @@ def test_emulated_mode_and_bad_match_refused(tmp_path):
         wt.run_wind_tunnel(0, [10.0], tmp_path, mode="dry")
     with pytest.raises(wt.WindTunnelInputError, match="--match"):
         wt.run_wind_tunnel(0, [10.0], tmp_path, mode="emulated", match="wings")
+
+
+def test_extra_force_points_ideal_only(emulation_model, nominal):
+    """A rig with more force points (the accelerometer sites at the tips): the first four columns
+    are the stingers', the suspension's six modal forces are matched exactly by eight forces, and
+    only the ideal-force variants accept them."""
+    from rig.aero import emulation, emulation_error
+
+    em4, aero = emulation_model
+    extra = ("accel_1", "accel_2", "accel_3", "accel_4")
+    em = emulation.build(em4.tm, nominal, extra)
+    assert em.Batt.shape == (nominal.model.nv, 8) and em.Bh.shape == (em4.tm.basis.m, 8)
+    np.testing.assert_array_equal(em.Batt[:, :4], em4.Batt)
+    rows = emulation.match_rows(em.tm.basis.names, "suspension")
+    Q = np.random.default_rng(1).standard_normal(em.tm.basis.m)
+    np.testing.assert_allclose((em.Bh @ (em.reduction("suspension") @ Q))[rows], Q[rows], atol=1e-9 * np.abs(Q).max())
+    assert emulation.Emulator(em, 20.0, aero["density"], apply="ideal").R.shape == (8, em.tm.basis.m)
+    with pytest.raises(ValueError, match="8 force points"):
+        emulation.Emulator(em, 20.0, aero["density"])
+    with pytest.raises(ValueError, match="no such site"):
+        emulation.build(em4.tm, nominal, ("wing_tip",))
+    with pytest.raises(ValueError, match="only the ideal-force variants"):
+        emulation_error.error_breakdown([0], variants=("truth", "emulated"), extra_sites=extra)
+    with pytest.raises(ValueError, match="expected some of"):
+        emulation_error.error_breakdown([0], variants=("truth", "ideal"))
+
+
+@pytest.mark.slow
+def test_emulated_flutter_speed_within_3_percent_of_the_truth_configuration_0():
+    """Issue 17's emulation-accuracy target on configuration 0 (about 4 min here): the dry wind
+    tunnel's flutter speed and frequency (``--mode emulated``) within 3 % of the virtual wind
+    tunnel's, each found by the breakdown's growth-rate search."""
+    from rig.aero import emulation_error
+
+    rows = {r[2]: r for r in emulation_error.error_breakdown([0], variants=("truth", "emulated"))}
+    truth, emulated = rows["truth"], rows["emulated"]
+    assert truth[3] is not None and emulated[3] is not None
+    assert abs(emulated[5]) < 3.0 and abs(emulated[6]) < 3.0, emulated
