@@ -16,7 +16,10 @@ On one model (the article with the rig's stiction applied), measures
   through the per-sample loop with ``rig.aero.tunnel``'s aerodynamics as the physics hook, the
   load recomputed before every physics step (as ``ironbird wind-tunnel`` runs) and once per
   sample (held); the aero's own cost is its wall time beyond the open loop's per-sample loop,
-  as a fraction of the bare step (goal <= 30 %).
+  as a fraction of the bare step (goal <= 30 %); and the dry wind tunnel at the same speed
+  (``--mode emulated`` as the hardware runs it: ``rig.aero.emulation.Emulator`` as the rig's
+  controller, the Kalman filter on the four accelerometers, Roger's aerodynamics, the four stinger
+  forces through the calibration lookup), the same chirp on the gusts (goal <= 1.5x).
 Each as physics steps per second, real-time factor (simulated s per CPU s, tare included) and
 cost ratio to bare stepping (time per physics step / bare's), in CPU time (``time.process_time``,
 best of ``--repeat``: every row runs on one thread, and CPU time is the least disturbed by other
@@ -163,15 +166,9 @@ def main(argv: list[str] | None = None) -> int:
                              ("closed loop (10-state controller)", experiment.random_stable_controller(10, seed=args.seed), False)):
         row(name, *best(lambda: rig.run(volts, ctrl, args.duration, seed=args.seed, rollout=fast).status))
     if args.wind_tunnel > 0:
-        from rig.aero import ironbird, tunnel
+        from rig.aero.bench_rows import air_rows
 
-        aero = ironbird.aero_parameters(prm.source)
-        setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], [args.wind_tunnel, 2 * args.wind_tunnel])
-        tm = tunnel.build(setup, config.id, article)
-        for label, every in (("per physics step", True), ("per sample, held", False)):
-            tunnel_rig = experiment.Rig(article, physics_hook=tunnel.WindTunnel(tm, args.wind_tunnel, aero["density"], every_substep=every))
-            row(f"wind tunnel {args.wind_tunnel:g} m/s, aero {label}",
-                *best(lambda: tunnel_rig.run(volts, None, args.duration, seed=args.seed).status))
+        rows += air_rows(prm, article, rig, args.wind_tunnel, volts, args.duration, args.seed, best)
 
     bare = rows[0][1] / steps
     sim_s = steps * h
@@ -188,6 +185,9 @@ def main(argv: list[str] | None = None) -> int:
     closed_row = rows[names.index("closed loop (10-state controller)")]
     closed = closed_row[1] / steps / bare
     print(f"\nclosed loop costs {closed:.2f}x bare stepping (goal <= 1.5x)")
+    for name, wall, _ in rows:
+        if name.startswith("emulated"):
+            print(f"{name} costs {wall / steps / bare:.2f}x bare stepping (goal <= 1.5x)")
     loop_wall = rows[names.index("open loop (per-sample loop)")][1]
     for name, wall, _ in rows:
         if name.startswith("wind tunnel"):

@@ -21,8 +21,9 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    where the measured growth rate crosses zero between the last decaying and the first growing
    (or interlock-stopped) speed, linearly interpolated.
 
-Above the flutter speed the response grows until the interlock stops the run; the data up to
-then are kept and fitted.
+Above the flutter speed the interlock stops the run on the growing response (its growth rate
+identified on-line from the free decay, ``flutter_interlock``), or on the end stops or the
+accelerometers' range if they come first; the data up to then are kept and fitted.
 
 Which instability: the tunnel is the rig as it is, so the watched root is the **first
 instability of the full model** (lowest p-method crossing, suspension modes included). On the
@@ -51,6 +52,8 @@ DECAY_S = 20.0
 SUBCRITICAL_FRACTION = 0.9
 PARTNER_MAX_ZETA = 0.3
 MAX_MACH = 1.0
+ONLINE_FIRST_PERIODS = 4  # the growing-response stop's first estimate: four periods of free decay
+ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.GrowingResponse)
 
 
 class WindTunnelInputError(ValueError):
@@ -186,12 +189,14 @@ def predict_margin(speeds, margins, density: float) -> float | None:
 
 def tunnel_crossing(speeds, growth, status) -> float | None:
     """The tunnel's flutter speed: where the growth rate turns positive (or the interlock stops a
-    run) between neighbouring speeds, linearly interpolated on the growth rate."""
+    run) between neighbouring speeds, linearly interpolated on the growth rate (a stopped run's
+    as identified from its data before the stop; the bracket's top when it has none)."""
     for i in range(1, len(speeds)):
         lo_ok = status[i - 1] == "decaying"
-        if lo_ok and status[i] in ("growing", "stopped by the interlock"):
+        stopped = status[i].startswith("stopped by the interlock")
+        if lo_ok and (status[i] == "growing" or stopped):
             g0, g1 = growth[i - 1], growth[i]
-            if status[i] == "growing" and np.isfinite(g1) and g1 > g0:
+            if np.isfinite(g1) and g1 > 0 and g1 > g0:  # growing, or stopped with its growth identified before the stop
                 return float(speeds[i - 1] + (speeds[i] - speeds[i - 1]) * (-g0) / (g1 - g0))
             return float(speeds[i])  # stopped with no fit: the bracket's top
     return None
@@ -232,7 +237,25 @@ def root_at(tm: tunnel.TunnelModel, density: float, speed: float, sweep: pk.Swee
     return complex(lam[int(np.argmin(np.abs(lam - sweep.p[s, mode])))])
 
 
-def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: float, volts: np.ndarray, **options):
+def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0):
+    """The rig's interlock with the flutter test's stop on a growing free response: the watched
+    root's growth rate identified on-line (``identify_decay``, the same ERA as the speed's
+    result) on the free decay from 1 s after the burst (``burst_s``), the identification's start,
+    first after ``ONLINE_FIRST_PERIODS`` periods of the pre-test root ``p_pre`` (1/s), then every
+    period; stopped at ``ONLINE_CONFIRM`` positive estimates in a row."""
+    from rig import experiment
+
+    period = 2 * np.pi / abs(p_pre.imag)
+
+    def estimate(encoders: np.ndarray) -> float | None:
+        ident = identify_decay(encoders, rate_hz, 0, p_pre)
+        return None if ident is None else ident.growth_rate
+
+    return experiment.Interlock(growth=experiment.GrowingResponse(burst_s + 1.0, period, ONLINE_FIRST_PERIODS * period, estimate,
+                                                                  ONLINE_CONFIRM))
+
+
+def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: float, volts: np.ndarray, interlock=None, **options):
     """(emulator, rig) of the dry wind tunnel at ``speed``: the ``Emulator`` (``options``: match,
     state, apply) told the gust excitation's force (through the rig's calibration curves), and
     the rig with the emulator as its physics hook (the simulation data, for the error
@@ -243,7 +266,7 @@ def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: f
     plain = experiment.Rig(article)
     emu = emulation.Emulator(em, float(speed), density, excitation_n=emulation.actuator_forces(plain.actuator_calibration, volts),
                              delay_substeps=plain.delay_substeps, substeps=plain.substeps, **options)
-    return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu))
+    return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu), interlock=interlock)
 
 
 def _partner_mode(sweep: pk.Sweep, watched: pk.Crossing) -> int | None:
@@ -332,12 +355,13 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         if antisymmetric(watched.name):
             b[:, 1] *= -1
         volts[:len(b)] = b
+        limits = flutter_interlock(burst_s, p_pre)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
-            rig_ = experiment.Rig(article, physics_hook=hook)
+            rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits)
         else:
             hook = None
-            ctrl, rig_ = emulated_rig(em, article, float(U), density, volts, match=match)
+            ctrl, rig_ = emulated_rig(em, article, float(U), density, volts, interlock=limits, match=match)
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
         meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
@@ -349,7 +373,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         if ident is None:  # a short record (stopped early): from mid-burst
             ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_pre, p_partner=p_part)
         if not run.ok:
-            status = "stopped by the interlock"
+            status = "stopped by the interlock" + (" (growing response)" if "growing response" in run.status else "")
         elif ident is None:
             status = "not identified"
         else:

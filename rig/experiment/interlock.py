@@ -1,16 +1,16 @@
 """The safety interlock: its limits, and one set of rules applied sample by sample, whether the
 loop streams its samples (closed loop) or hands over a whole record (the open-loop rollout).
 
-A flutter test adds one more rule (``GrowingResponse``): a free response that grows. Once the
-excitation has ended and its transient settled, a stable article's response can only lose
-amplitude; a response that gains it is unstable, and a real flutter test stops the tunnel on it
-before it reaches the end stops or the accelerometers' range.
+A flutter test adds one more rule (``GrowingResponse``): a free response that grows, judged by
+an on-line estimate of its growth rate. A real flutter test stops the tunnel on it before the
+response reaches the end stops or the accelerometers' range.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,75 +48,72 @@ class Interlock:
 
 @dataclass(frozen=True)
 class GrowingResponse:
-    """The flutter test's stop on a growing free response.
+    """The flutter test's stop on a growing free response: an on-line estimate of the watched
+    root's growth rate from the free decay so far, stopping the run when it is positive.
 
-    The encoders' oscillation is measured over consecutive windows of ``period_s`` (one period of
-    the watched root, so a sinusoid's window rms is its amplitude / sqrt 2 whatever its phase),
-    each window's own mean removed (the static deflection under the air load is no
-    oscillation), the four encoders' variances summed, from ``start_s`` (experiment time, s:
-    after the excitation). The run stops when a window's rms exceeds ``factor`` x the quietest
-    window's before it: a stable response's envelope only falls once the excitation has ended,
-    an unstable root's rises from its lowest point and keeps rising. (The lowest, not the first
-    window: the first still holds the faster, better damped roots' transient, which would delay
-    the stop by the time that transient takes to fall below the growing root.) What ``factor``
-    above 1 allows for is the encoders' noise
-    and a beat: a stable root near the watched one's frequency, decaying more slowly, at up to
-    (factor - 1) / (factor + 1) of its amplitude after the burst (1/9 at 1.25; the burst at the
-    watched root's frequency makes it dominate) cannot lift the envelope past the limit, a
-    stronger one can. A root growing at sigma (1/s) trips it about ln(factor) / sigma after the
-    envelope's lowest point: a record of T s after it stops only roots growing faster than
-    ln(factor) / T.
+    From ``start_s`` (experiment time, s: the free decay's start, after the excitation) the four
+    encoders are kept; once ``first_s`` of them are in, and every ``every_s`` after, ``estimate``
+    (the encoders (n, 4) m from ``start_s`` on -> the growth rate Re p, 1/s, of the watched root,
+    or None when it cannot tell) is asked. The run stops when ``confirm`` estimates in a row are
+    positive: zero damping is the flutter boundary itself, and an identification separates the
+    watched root from the stable roots that beat with it, which an amplitude rule on the raw
+    encoders cannot (a stable partner root a fifth of the watched root's amplitude lifts the
+    envelope by half from a beat's trough). ``confirm`` > 1 keeps one noisy estimate from a
+    short record from stopping a stable run. Below flutter the estimates stay negative; within
+    their scatter of the boundary they can go either way.
     """
 
     start_s: float
-    period_s: float
-    factor: float = 1.25
+    every_s: float
+    first_s: float
+    estimate: Callable = field(compare=False)
+    confirm: int = 2
 
     def __post_init__(self) -> None:
-        for name in ("start_s", "period_s", "factor"):
+        for name in ("start_s", "every_s", "first_s"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v)):
-                raise RigInputError(f"growing-response limit: {name} {v!r} must be a finite number")
-        if self.start_s < 0 or self.period_s <= 0 or self.factor <= 1:
-            raise RigInputError(f"growing-response limit: start {self.start_s!r} s >= 0, window {self.period_s!r} s > 0 "
-                                f"and factor {self.factor!r} > 1 needed")
+                raise RigInputError(f"growing-response limit: {name} {v!r} must be a finite number of seconds")
+        if self.start_s < 0 or self.every_s <= 0 or self.first_s <= 0:
+            raise RigInputError(f"growing-response limit: start {self.start_s!r} s >= 0, every {self.every_s!r} s > 0 "
+                                f"and first {self.first_s!r} s > 0 needed")
+        if not callable(self.estimate):
+            raise RigInputError(f"growing-response limit: estimate {self.estimate!r} must be callable")
+        if int(self.confirm) != self.confirm or self.confirm < 1:
+            raise RigInputError(f"growing-response limit: confirm {self.confirm!r} must be a positive integer")
 
 
 class _GrowthWatch:
-    """``GrowingResponse``'s running sums over the current window (Python floats: it runs per sample)."""
+    """``GrowingResponse``'s record since its start and its estimates so far."""
 
     def __init__(self, limit: GrowingResponse, rate_hz: float):
+        self.limit, self.rate_hz = limit, rate_hz
         self.start = int(round(limit.start_s * rate_hz))
-        self.n = max(2, int(round(limit.period_s * rate_hz)))
-        self.limit2, self.factor, self.rate_hz = limit.factor ** 2, limit.factor, rate_hz
-        self.ref = None  # the quietest window's summed variance so far
-        self.ref_end = 0
-        self.ratio_max = 0.0
-        self.s1, self.s2, self.count = [0.0] * 4, [0.0] * 4, 0
+        self.first = max(2, int(round(limit.first_s * rate_hz)))
+        self.every = max(1, int(round(limit.every_s * rate_hz)))
+        self.buf = np.zeros((max(self.first, 1024), 4))
+        self.n = 0
+        self.rates: list[tuple[float, float | None]] = []  # (t s, estimate 1/s)
+        self.positive = 0
 
     def check(self, k: int, encoder_m) -> None:
         if k < self.start:
             return
-        x = encoder_m.tolist() if hasattr(encoder_m, "tolist") else list(encoder_m)
-        s1, s2 = self.s1, self.s2
-        for i in range(4):
-            s1[i] += x[i]
-            s2[i] += x[i] * x[i]
-        self.count += 1
-        if self.count < self.n:
+        if self.n == len(self.buf):
+            self.buf = np.concatenate([self.buf, np.zeros_like(self.buf)])
+        self.buf[self.n] = encoder_m
+        self.n += 1
+        if self.n < self.first or (self.n - self.first) % self.every:
             return
-        n = self.count
-        var = sum(b / n - (a / n) ** 2 for a, b in zip(s1, s2))
-        self.s1, self.s2, self.count = [0.0] * 4, [0.0] * 4, 0
-        if self.ref is not None:
-            ratio2 = var / self.ref if self.ref > 0 else (math.inf if var > 0 else 0.0)
-            self.ratio_max = max(self.ratio_max, math.sqrt(ratio2))
-            if ratio2 > self.limit2:
-                raise InterlockTrip(f"growing response: the encoders' oscillation over {n / self.rate_hz:.3g} s to t = "
-                                    f"{(k + 1) / self.rate_hz:.4f} s is {math.sqrt(ratio2):.3f} x that of its quietest window "
-                                    f"since the excitation (to t = {self.ref_end / self.rate_hz:.4f} s; limit {self.factor:g})")
-        if self.ref is None or var < self.ref:
-            self.ref, self.ref_end = var, k + 1
+        g = self.limit.estimate(self.buf[:self.n])
+        g = None if g is None or not math.isfinite(g) else float(g)
+        t = (k + 1) / self.rate_hz
+        self.rates.append((t, g))
+        self.positive = self.positive + 1 if g is not None and g > 0 else 0
+        if self.positive >= self.limit.confirm:
+            shown = ", ".join(f"{r:+.4f} at {s:.2f} s" for s, r in self.rates[-self.limit.confirm:])
+            raise InterlockTrip(f"growing response: the free decay's growth rate identified on-line is positive in "
+                                f"{self.limit.confirm} estimates in a row ({shown}; 1/s, t = {t:.4f} s)")
 
 
 class InterlockTrip(Exception):
@@ -178,10 +175,11 @@ class InterlockMonitor:
 
 
 def growth_metadata(limits: Interlock, monitor: InterlockMonitor) -> dict:
-    """The growing-response rule's settings and the largest window ratio it saw (the run's
-    metadata; empty when the rule is off)."""
+    """The growing-response rule's settings and its estimates, [t s, growth rate 1/s or None]
+    (the run's metadata; empty when the rule is off)."""
     g = limits.growth
     if g is None:
         return {}
-    return {"interlock_growth_start_s": g.start_s, "interlock_growth_window_s": g.period_s, "interlock_growth_factor": g.factor,
-            "interlock_growth_ratio_max": monitor.growth.ratio_max}
+    return {"interlock_growth_start_s": g.start_s, "interlock_growth_every_s": g.every_s, "interlock_growth_first_s": g.first_s,
+            "interlock_growth_confirm": g.confirm,
+            "interlock_growth_rates_1_s": [[t, r] for t, r in monitor.growth.rates]}

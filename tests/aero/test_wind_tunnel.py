@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 
 import numpy as np
@@ -110,6 +111,36 @@ def test_zimmerman_weissenburger_margin_and_predictions():
     assert wt.tunnel_crossing([28.0, 32.0], [-0.02, 0.02], ["decaying", "growing"]) == pytest.approx(30.0)
 
 
+def test_flutter_interlock_stops_a_growing_free_decay_and_not_a_beating_stable_one():
+    """The wind tunnel's growing-response stop (ERA on-line) on synthetic encoders: the watched
+    root at 0.7 Hz, a faster stable root's transient, a static offset, noise. Growing at +0.022 1/s
+    (the tunnel's rate at 1.03 V_f) it stops at the second estimate, five periods into the decay;
+    decaying at -0.021 1/s (0.97 V_f) with a stable root at 0.55 Hz beating with it at 0.3 of its
+    amplitude (which lifts the raw envelope by 1.9x from a trough), it never does."""
+    rate, w = 500.0, 2 * np.pi * 0.7
+    burst_s = wt.BURST_CYCLES / 0.7
+    t = np.arange(int((burst_s + wt.DECAY_S) * rate)) / rate
+    rng = np.random.default_rng(5)
+    shape = np.array([1.0, 0.6, 1.0, 0.6])
+
+    def record(sigma, beat):
+        x = np.exp(sigma * t) * np.sin(w * t) + beat * np.exp(-0.005 * t) * np.sin(2 * np.pi * 0.55 * t)
+        x = x + 0.5 * np.exp(-0.5 * t) * np.sin(2 * np.pi * 1.9 * t)
+        return 1e-3 * (0.4 + x[:, None] * shape) + 2e-6 * rng.standard_normal((len(t), 4))
+
+    limits = wt.flutter_interlock(burst_s, complex(0.0, w))
+    sat = np.zeros((len(t), 4), dtype=bool)
+    mon = limits.monitor(rate, 1.0)
+    k, why = mon.first_trip(sat, record(0.022, 0.0))
+    assert why.startswith("growing response")
+    period = 2 * np.pi / w
+    assert k / rate == pytest.approx(burst_s + 1 + (wt.ONLINE_FIRST_PERIODS + 1) * period, abs=0.01)
+    assert all(0.015 < g < 0.03 for _, g in mon.growth.rates), mon.growth.rates
+    mon = limits.monitor(rate, 1.0)
+    assert mon.first_trip(sat, record(-0.021, 0.3)) is None
+    assert len(mon.growth.rates) > 8 and all(g < 0 for _, g in mon.growth.rates), mon.growth.rates
+
+
 def test_era_recovers_a_damped_pair():
     fs, t = 50.0, np.arange(1000) / 50.0
     p = complex(-0.05, 2 * np.pi * 0.7)
@@ -149,7 +180,7 @@ def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
     test = wt.run_wind_tunnel(0, [f * vf for f in (0.6, 0.7, 0.8, 0.9, 0.97, 1.03)], tmp_path, record=record_run)
     assert test.watched.speed == pytest.approx(vf, rel=1e-3)
     status = [r.status for r in test.results]
-    assert status[-2] == "decaying" and status[-1] in ("growing", "stopped by the interlock")
+    assert status[-2] == "decaying" and (status[-1] == "growing" or status[-1].startswith("stopped by the interlock"))
     assert test.flutter["tunnel: growth-rate zero crossing"] == pytest.approx(vf, rel=0.01)
     # The margin method on the pre-test roots holds 3 %; on the identified roots it does not
     # reliably (-1.9 %, -6.6 %, -7.4 % in three runs: the heave partner's damping, 0.1-0.2, is
@@ -163,3 +194,35 @@ def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
     with h5py.File(next(tmp_path.glob("*.h5")), "r") as f:
         assert f.attrs["airspeed_unit"] == "m/s" and f.attrs["airspeed_m_s"] > 0 and f["aero/segment_force_n"].attrs["unit"] == "N"
     assert len(list(tmp_path.glob("*.rrd"))) == 6
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode,above", [("truth", 1.03), ("emulated", 1.06)])
+def test_a_run_above_flutter_is_stopped_by_the_interlock_with_its_data_kept(tmp_path, mode, above):
+    """Issue 17's safety target on configuration 0 (about 2 min per mode here): below flutter
+    (0.97 x the p-method's 31.13 m/s) the run completes decaying, every on-line growth-rate
+    estimate negative; above it (1.03 x for the truth; 1.06 x for the emulation, whose
+    own flutter lies about 3 % higher) the interlock stops the run on the growing response, the
+    HDF5 keeps the data to the stop and says so, the CSV's status says so, and the growth rate
+    identified from the data before the stop still places the tunnel's crossing between the two."""
+    import h5py
+
+    vf = 31.1327
+    test = wt.run_wind_tunnel(0, [0.97 * vf, above * vf], tmp_path, mode=mode)
+    below, over = test.results
+    assert below.status == "decaying" and below.run_status == "ok"
+    assert over.status == "stopped by the interlock (growing response)", over.run_status
+    assert over.run_status.startswith("aborted: growing response") and over.growth_rate > 0
+    rows = list(csv.DictReader(open(tmp_path / "wind_tunnel.csv")))
+    assert [r["status"] for r in rows] == ["decaying", "stopped by the interlock (growing response)"]
+    for r, done in ((below, True), (over, False)):
+        with h5py.File(r.files[0], "r") as f:
+            md = json.loads(f.attrs["metadata"])
+            assert f.attrs["status"] == r.run_status and bool(f.attrs["complete"])
+            n = f["channels/encoder_m"].shape[0]
+            assert (n == md["requested_samples"]) == done and n == md["recorded_samples"] > 0
+            rates = [g for _, g in md["interlock_growth_rates_1_s"]]
+            assert md["interlock_growth_confirm"] == wt.ONLINE_CONFIRM and rates
+            assert all(g is not None and (g < 0 if done else g > 0) for g in (rates if done else rates[-wt.ONLINE_CONFIRM:]))
+    crossing = test.flutter["tunnel: growth-rate zero crossing"]
+    assert crossing is not None and below.speed < crossing < over.speed

@@ -571,43 +571,38 @@ def test_interlock_rules_are_the_same_streamed_or_on_a_whole_record():
     assert outcomes == {"none", "accelerometer", "armature"}, outcomes  # the draws exercise every rule
 
 
-def test_growing_response_rule_stops_a_growing_free_decay_and_not_a_decaying_one():
-    # A free response at 0.7 Hz on the four encoders (a static offset, a faster stable mode's
-    # transient, the encoders' noise): growing at sigma = +0.022 1/s (the tunnel's rate at
-    # 1.03 V_f) it trips about ln(1.25) / sigma after the reference window; decaying at -0.021 1/s
-    # it never does, nor with a slower-decaying stable root beating with it at up to
-    # (1.25 - 1) / (1.25 + 1) = 1/9 of its amplitude; a stronger beat can (the rule's stated limit).
-    rate, f = 500.0, 0.7
-    limit = experiment.GrowingResponse(start_s=5.0, period_s=1 / f, factor=1.25)
-    limits = experiment.Interlock(growth=limit)
-    t = np.arange(int(40 * rate)) / rate
-    rng = np.random.default_rng(3)
-    shape = np.array([1.0, 0.6, -0.8, 0.5])
+def test_growing_response_rule_stops_on_confirmed_positive_estimates():
+    # The rule's bookkeeping with a stand-in estimator (the wind tunnel's is ERA, tested there):
+    # the record it is handed starts at start_s and grows by one window per estimate; the run
+    # stops at the second positive estimate in a row, not at a lone one; streamed or whole, the
+    # same sample; the estimates land in the run's metadata form.
+    from rig.experiment.interlock import growth_metadata
 
-    def record(sigma, beat=0.0):
-        x = np.exp(sigma * t) * np.sin(2 * np.pi * f * t) + 0.5 * np.exp(-0.5 * t) * np.sin(2 * np.pi * 1.9 * t)
-        x = x + beat * np.exp(-0.01 * t) * np.sin(2 * np.pi * 0.78 * t)
-        return 1e-3 * (0.4 + x[:, None] * shape) + 1e-6 * rng.standard_normal((len(t), 4))
+    rate = 500.0
+    seen = []
 
-    sat = np.zeros((len(t), 4), dtype=bool)
-    trip = limits.monitor(rate, 0.1).first_trip(sat, record(0.022))
-    assert trip is not None and trip[1].startswith("growing response") and "limit 1.25" in trip[1]
-    expected = limit.start_s + limit.period_s + math.log(1.25) / 0.022
-    assert abs(trip[0] / rate - expected) < 2 * limit.period_s, (trip[0] / rate, expected)
-    for sigma, beat in ((-0.021, 0.0), (-0.021, 0.1), (-0.001, 0.0)):
-        mon = limits.monitor(rate, 0.1)
-        assert mon.first_trip(sat, record(sigma, beat)) is None
-        assert 0 < mon.growth.ratio_max < 1.25
-    assert limits.monitor(rate, 0.1).first_trip(sat, record(-0.021, 0.3)) is not None
-    # Streamed sample by sample the same rule trips at the same sample.
-    streamed, enc = limits.monitor(rate, 0.1), record(0.022)
+    def estimate(y):
+        seen.append((len(y), float(y[0, 0])))
+        return [-0.1, 0.2, -0.1, None, 0.1, 0.3, 0.5][len(seen) - 1]
+
+    limits = experiment.Interlock(growth=experiment.GrowingResponse(start_s=1.0, every_s=0.5, first_s=2.0, estimate=estimate))
+    enc = np.repeat(np.arange(3000.0)[:, None], 4, axis=1)
+    mon = limits.monitor(rate, 1e9)
+    k, why = mon.first_trip(np.zeros(enc.shape, bool), enc)
+    assert why.startswith("growing response") and "+0.1000 at" in why and "+0.3000 at" in why
+    assert [n for n, _ in seen] == [1000 + 250 * i for i in range(6)] and {y0 for _, y0 in seen} == {500.0}
+    assert k == 500 + 1000 + 5 * 250 - 1
+    md = growth_metadata(limits, mon)
+    assert md["interlock_growth_confirm"] == 2 and [r for _, r in md["interlock_growth_rates_1_s"]] == [-0.1, 0.2, -0.1, None, 0.1, 0.3]
+    seen.clear()
+    streamed = limits.monitor(rate, 1e9)
     with pytest.raises(experiment.InterlockTrip, match="growing response"):
-        for k in range(len(t)):
-            streamed.check(k, None, enc[k])
-    assert k == trip[0]
-    for bad in (dict(start_s=-1.0, period_s=1.0), dict(start_s=1.0, period_s=0.0), dict(start_s=1.0, period_s=1.0, factor=1.0),
-                dict(start_s=math.nan, period_s=1.0)):
+        for j in range(len(enc)):
+            streamed.check(j, None, enc[j])
+    assert j == k and growth_metadata(experiment.Interlock(), streamed) == {}
+    for bad in (dict(start_s=-1.0), dict(every_s=0.0), dict(first_s=math.nan), dict(estimate=3), dict(confirm=0)):
+        args = dict(start_s=1.0, every_s=0.5, first_s=2.0, estimate=estimate) | bad
         with pytest.raises(experiment.RigInputError, match="growing-response"):
-            experiment.GrowingResponse(**bad)
+            experiment.GrowingResponse(**args)
     with pytest.raises(experiment.RigInputError, match="growth"):
         experiment.Interlock(growth=2.0)
