@@ -186,7 +186,7 @@ def write_tables(rows, out: Path) -> list[Path]:
         w.writerow(HEADER)
         w.writerows([(c, m, v, _f(s, ".4f"), _f(f, ".4f"), _f(es, ".3f"), _f(ef, ".3f"), n) for c, m, v, s, f, es, ef, n in rows])
     lines = ["| config | match | variant | flutter speed (m/s) | frequency (Hz) | speed error | frequency error |", "|---|---|---|---|---|---|---|"]
-    lines += [f"| {c} | {m} | {v} | {_f(s)} | {_f(f, '.3f')} | {_f(es, '+.2f')} % | {_f(ef, '+.2f')} % |".replace("|  % |", "| none |")
-              for c, m, v, s, f, es, ef, _ in rows]
+    pct = lambda x: f"{_f(x, '+.2f')} %" if _f(x) else "none"  # noqa: E731
+    lines += [f"| {c} | {m} | {v} | {_f(s)} | {_f(f, '.3f')} | {pct(es)} | {pct(ef)} |" for c, m, v, s, f, es, ef, _ in rows]
     atomic_write_text(out / "emulation_error.md", "\n".join(lines) + "\n")
     return [out / "emulation_error.csv", out / "emulation_error.md"]

@@ -26,7 +26,8 @@ class Interlock:
     within any ``saturation_window_s`` (a vibrating wing saturates on part of each cycle, so
     the time is summed over a window rather than required in one stretch), when an armature
     arrives at its end stop (stroke / 2 from mid-stroke) ``stroke_hits`` times, or at once when
-    the physics goes non-finite or MuJoCo resets it.
+    the physics goes non-finite or MuJoCo resets it; with ``growth`` (a ``GrowingResponse``, off by
+    default) also when a flutter test's free response grows.
     """
 
     saturation_s: float = 0.05
