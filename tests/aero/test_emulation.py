@@ -153,7 +153,7 @@ def test_extra_force_points_ideal_only(emulation_model, nominal):
 
 @pytest.mark.slow
 def test_emulated_flutter_speed_within_3_percent_of_the_truth_configuration_0():
-    """Issue 17's emulation-accuracy target on configuration 0 (about 4 min here): the dry wind
+    """Issue 17's emulation-accuracy target on configuration 0 (7.5 min here, the machine shared): the dry wind
     tunnel's flutter speed and frequency (``--mode emulated``) within 3 % of the virtual wind
     tunnel's, each found by the breakdown's growth-rate search."""
     from rig.aero import emulation_error

@@ -199,7 +199,7 @@ def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("mode,above", [("truth", 1.03), ("emulated", 1.06)])
 def test_a_run_above_flutter_is_stopped_by_the_interlock_with_its_data_kept(tmp_path, mode, above):
-    """Issue 17's safety target on configuration 0 (about 2 min per mode here): below flutter
+    """Issue 17's safety target on configuration 0 (6.4 min for both modes here, the machine shared): below flutter
     (0.97 x the p-method's 31.13 m/s) the run completes decaying, every on-line growth-rate
     estimate negative; above it (1.03 x for the truth; 1.06 x for the emulation, whose
     own flutter lies about 3 % higher) the interlock stops the run on the growing response, the
