@@ -6,6 +6,7 @@ step (the interlock then aborts every run, and these tests say so).
 """
 
 import dataclasses
+import math
 import os
 import subprocess
 from pathlib import Path
@@ -568,3 +569,40 @@ def test_interlock_rules_are_the_same_streamed_or_on_a_whole_record():
         np.testing.assert_array_equal(whole.hits, streamed.hits)
         outcomes.add("none" if expect is None else expect[1].split()[0])
     assert outcomes == {"none", "accelerometer", "armature"}, outcomes  # the draws exercise every rule
+
+
+def test_growing_response_rule_stops_on_confirmed_positive_estimates():
+    # The rule's bookkeeping with a stand-in estimator (the wind tunnel's is ERA, tested there):
+    # the record it is handed starts at start_s and grows by one window per estimate; the run
+    # stops at the second positive estimate in a row, not at a lone one; streamed or whole, the
+    # same sample; the estimates land in the run's metadata form.
+    from rig.experiment.interlock import growth_metadata
+
+    rate = 500.0
+    seen = []
+
+    def estimate(y):
+        seen.append((len(y), float(y[0, 0])))
+        return [-0.1, 0.2, -0.1, None, 0.1, 0.3, 0.5][len(seen) - 1]
+
+    limits = experiment.Interlock(growth=experiment.GrowingResponse(start_s=1.0, every_s=0.5, first_s=2.0, estimate=estimate))
+    enc = np.repeat(np.arange(3000.0)[:, None], 4, axis=1)
+    mon = limits.monitor(rate, 1e9)
+    k, why = mon.first_trip(np.zeros(enc.shape, bool), enc)
+    assert why.startswith("growing response") and "+0.1000 at" in why and "+0.3000 at" in why
+    assert [n for n, _ in seen] == [1000 + 250 * i for i in range(6)] and {y0 for _, y0 in seen} == {500.0}
+    assert k == 500 + 1000 + 5 * 250 - 1
+    md = growth_metadata(limits, mon)
+    assert md["interlock_growth_confirm"] == 2 and [r for _, r in md["interlock_growth_rates_1_s"]] == [-0.1, 0.2, -0.1, None, 0.1, 0.3]
+    seen.clear()
+    streamed = limits.monitor(rate, 1e9)
+    with pytest.raises(experiment.InterlockTrip, match="growing response"):
+        for j in range(len(enc)):
+            streamed.check(j, None, enc[j])
+    assert j == k and growth_metadata(experiment.Interlock(), streamed) == {}
+    for bad in (dict(start_s=-1.0), dict(every_s=0.0), dict(first_s=math.nan), dict(estimate=3), dict(confirm=0)):
+        args = dict(start_s=1.0, every_s=0.5, first_s=2.0, estimate=estimate) | bad
+        with pytest.raises(experiment.RigInputError, match="growing-response"):
+            experiment.GrowingResponse(**args)
+    with pytest.raises(experiment.RigInputError, match="growth"):
+        experiment.Interlock(growth=2.0)
