@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from rig.analysis import lft, robustness, sampled_robustness
+from rig.analysis import lft, mode_uncertainty, robustness, sampled_robustness
 from rig.controllers import suite
 from rig.io import atomic_write_text
 from rig.model.reference import CONFIG_IDS, MODE_NAMES
@@ -35,10 +35,12 @@ def _failure_columns(f) -> tuple:
     return (f.limit, "" if not np.isfinite(f.frequency_hz) else round(f.frequency_hz, 2), f.mode)
 
 
-def analyse(design, plant, evaluated_on: str) -> tuple[tuple, sampled_robustness.SampledMargins]:
+def analyse(design, plant, evaluated_on: str, U: dict[str, float] | None = None) -> tuple[tuple, sampled_robustness.SampledMargins]:
     """One robustness.csv row: ``design`` rows on the reduced design model in continuous time
-    (the thesis's analysis); ``rig`` rows on the rig's full linear model in its sampled loop."""
-    U = lft.measured_U(MODE_NAMES)
+    (the thesis's analysis, the measured U); ``rig`` rows on the rig's full linear model in its
+    sampled loop, with ``U`` (``mode_uncertainty.rig_U``: the out-of-table modes' too; None: the
+    measured U on the table modes alone)."""
+    U = lft.measured_U(MODE_NAMES) if U is None or evaluated_on == "design" else U
     P = plant.ss()
     rs, rp = robustness.multiplicative(P, design.K)
     if evaluated_on == "design":
@@ -54,29 +56,24 @@ def analyse(design, plant, evaluated_on: str) -> tuple[tuple, sampled_robustness
     return row, mg
 
 
-def rig_check(designs, margins, nominal_full, parameters=None, configurations_file=None, seconds: float = 8.0,
+def rig_check(designs, margins, nominal_full, surveyed: dict, U: dict[str, float], seconds: float = 8.0,
               seed: int = 0) -> list[tuple]:
-    """Each controller on each sandbag configuration: fitted delta, the prediction (from the nominal
-    sampled-loop analysis), the configuration's own sampled loop, and a closed-loop run's verdict."""
-    from rig.model import configurations, params
+    """Each controller on each sandbag configuration (``surveyed``: ``mode_uncertainty.survey``):
+    fitted delta (the measured U over the design's table modes), the prediction (from the nominal
+    sampled-loop analysis with the family's ``U``), the configuration's own sampled loop, and a
+    closed-loop run's verdict."""
     from rig.analysis import modal_model
-    from rig.model import modal
-    from rig.model.build import build_article
 
-    prm = params.load(parameters)
-    configs = configurations.load_all(prm, configurations_file)
-    U = lft.measured_U(MODE_NAMES)
     rows = []
     nominal = None
     for c in tqdm(CONFIG_IDS, desc="rig check", unit="config"):
-        article = build_article(prm, configurations.get(configs, c), source=str(configurations_file))
-        modes = modal.normal_modes(article.model, article.qpos_eq)
+        article, modes = surveyed[c].article, surveyed[c].modes
         full = modal_model.rig_model(article, modes)
         f = modal_model.analytic_model(article, modes)
         nominal = f if c == 0 else nominal
         for d in designs:
             names = list(d.model.names)
-            Ud = np.array([U[n] for n in names])
+            Ud = np.array([lft.measured_U(names)[n] for n in names])
             delta = robustness.fitted_delta(f.select(names).frequencies_hz, nominal.select(names).frequencies_hz, Ud)
             dc = d.discrete()
             pred = sampled_robustness.predict(nominal_full, dc, U, margins[d.name], delta)
@@ -117,33 +114,42 @@ def assess_suite(model, full, names, out: Path, *, source: str, check: bool = Tr
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     made, failed = suite.design_all(names, model)
+    surveyed = mode_uncertainty.survey(parameters, configurations_file)
+    coefficients = mode_uncertainty.coefficient_table(surveyed, mode_uncertainty.max_hz(parameters))
+    U_rig = {r[0]: r[2] for r in coefficients}
     rows, designs, margins, mus = [], [], {}, {}
     for name in tqdm([n for n in names if n in made], desc="robustness", unit="controller"):
         d = made[name]
         designs.append(d)
         rows.append(analyse(d, d.model, "design")[0])
-        row, margins[name] = analyse(d, full, "rig")
+        row, margins[name] = analyse(d, full, "rig", U_rig)
         rows.append(row)
         mus[name] = robustness.mu_repeated_real(d.model, d.K, lft.measured_U(d.model.names))
     write_csv(out / "robustness.csv", HEADER, rows)
+    write_csv(out / "modal_uncertainty.csv", mode_uncertainty.TABLE_HEADER, coefficients)
     result = Assessment(rows, failed=failed)
     md = (f"# Robustness of the controllers designed on the {source} model\n\n"
           "Percent of a unit modal delta (measured U) or of the 20 % multiplicative level admitted. "
           "`design`: the reduced design model in continuous time (the thesis's analysis); `rig`: every mode of the "
           "linearised nominal article in the rig's sampled loop (held input, 0.25 ms delay, amplifier, ADXL203 "
-          "filter), the measured U on the table modes. `*_limit`: `instability` (or `performance`) where the "
+          "filter), the measured U on the table modes and the twin's own U on the elastic out-of-table modes "
+          "below the sensor band (table below, `modal_uncertainty.csv`). `*_limit`: `instability` (or `performance`) where the "
           "criterion fails, at `*_hz` in `*_mode`; `sweep limit` where the family ends (a mode's stiffness "
           "1 + 2 U delta reaching zero, or 500 %) with the criterion still met: a bound, not a found margin. "
           "On the rig rows `mu_margin_pct` is the sweep's: for one real scalar delta the first crossing of the "
           "unit circle is the exact mu margin.\n\n"
-          + result.table())
+          + result.table()
+          + "\n## The rig family's modal uncertainty\n\nU per unit delta (delta = tau / tau_max, the thesis's "
+          "normalisation). `U_twin_fit`: the thesis's regression on the twin's survey of the seven configurations "
+          "(on the table modes, its check against the measured U).\n\n"
+          + markdown(mode_uncertainty.TABLE_HEADER, coefficients, digits=4))
     if plots and mus:
         from rig.controllers.plots import plot_mu
 
         plot_mu(out / "mu.png", robustness.OMEGA / (2 * np.pi), mus)
         md += "\n![mu](mu.png)\n"
     if check and designs:
-        checked = result.check = rig_check(designs, margins, full, parameters, configurations_file, rig_seconds, seed)
+        checked = result.check = rig_check(designs, margins, full, surveyed, U_rig, rig_seconds, seed)
         write_csv(out / "rig_check.csv", CHECK_HEADER, checked)
         result.matrix, disagree = confusion(checked)
         loop_agree = sum(1 for r in checked if r[3] == r[4])

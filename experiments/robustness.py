@@ -12,7 +12,9 @@ article in the rig's sampled loop: held input, 0.25 ms delay, amplifier, ADXL203
 rp_modal_pct,evaluated_on,mu_margin_pct,delta_minus,delta_plus, disk margins at the plant input and
 output (dB, deg), and for the modal margins where each fails: rs_modal_limit / rp_modal_limit
 (``instability``, ``performance`` or ``sweep limit``: the family ends there, a bound rather than a
-found margin), rs_modal_hz / rp_modal_hz and rs_modal_mode / rp_modal_mode. DIR/robustness.md
+found margin), rs_modal_hz / rp_modal_hz and rs_modal_mode / rp_modal_mode. DIR/modal_uncertainty.csv:
+the rig family's U per mode (mode,nominal_hz,U,U_source,U_twin_fit,twin_fit_r2: the measured U on the
+table modes, the twin's own fit on the out-of-table modes below the sensor band). DIR/robustness.md
 (with the confusion matrix of prediction against rig), DIR/mu.png and, with the rig check (default
 on), DIR/rig_check.csv: per controller and configuration the fitted delta, the prediction
 (predicted_stable, predicted_least_damped_hz, predicted_least_damping from the nominal family

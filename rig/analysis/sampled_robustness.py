@@ -1,9 +1,11 @@
 """Modal-delta robustness of the loop as the rig runs it, and the prediction it makes per configuration.
 
 The family is the rig's full linear model (every mode of the linearised nominal article, the
-suspension and the modes above Table A included) with each table mode's frequency
-w_k (1 + U_k delta) (Callahan 2019, section 6; one repeated real delta, the measured U); the
-modes the thesis gives no U for are left as they are. Each member is closed with the discrete
+suspension and the modes above Table A included) with each perturbed mode's frequency
+w_k (1 + U_k delta) (Callahan 2019, section 6; one repeated real delta): the measured U on the
+table modes, and on the elastic out-of-table modes below the sensor band the thesis's definition
+of U fitted to the twin's own survey (``rig.analysis.mode_uncertainty.rig_U``, the ``U`` the
+callers pass); the suspension modes and those above the band are left as they are. Each member is closed with the discrete
 controller in the rig's sampled loop (``rig.analysis.robustness.rig_loop``: held input, computational
 delay, amplifier current loop, ADXL203 filter).
 

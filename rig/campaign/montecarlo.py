@@ -49,16 +49,15 @@ class MonteCarloResult:
         return (float(np.mean(judged)), len(judged)) if judged else None
 
 
-def predicted_margins(designs: dict, full) -> dict[str, tuple[float, float, list[str]]]:
+def predicted_margins(designs: dict, full, U: dict[str, float]) -> dict[str, tuple[float, float, list[str]]]:
     """{name: (delta_min, delta_max, mode names)}: the interval of modal delta in which the robustness
     analysis predicts a stable loop (the rig rows of ``ironbird robustness``: the nominal article's
-    full model in the sampled loop, the measured U on the table modes)."""
-    from rig.analysis import lft, sampled_robustness
-    from rig.model.reference import MODE_NAMES
+    full model in the sampled loop, ``U`` from ``rig.analysis.mode_uncertainty.rig_U``)."""
+    from rig.analysis import sampled_robustness
 
     out = {}
     for name, d in designs.items():
-        mg = sampled_robustness.sampled_sweep(full, d.discrete(), lft.measured_U(MODE_NAMES), performance=False)
+        mg = sampled_robustness.sampled_sweep(full, d.discrete(), U, performance=False)
         out[name] = (-mg.rs_minus.delta, mg.rs_plus.delta, list(d.model.names))
     return out
 
@@ -94,8 +93,7 @@ def summarise(rows, names, margins) -> list[list]:
 def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
     """Draw, claim ``spec.out``, run every task not stored yet; write montecarlo.csv, draws.csv and
     montecarlo_summary.csv. Raises Refused (or runs.SpecMismatch) before any run."""
-    from rig.analysis import modal_model
-    from rig.model.build import build_article
+    from rig.analysis import modal_model, mode_uncertainty
     from rig.model.configurations import random_configurations
 
     executor = None
@@ -110,7 +108,9 @@ def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
         runs.claim_folder(spec.out, manifest("montecarlo", loops, settings, prm, spec.loops.model_source, samples=spec.samples,
                                              draw_seed=spec.draw_seed, signal=spec.signal), "montecarlo")
         save_loops(loops, spec.out)
-        margins = predicted_margins(loops.designs, modal_model.rig_model(build_article(prm, configs[0])))
+        surveyed = mode_uncertainty.survey(spec.loops.parameters, spec.loops.configurations)
+        U = mode_uncertainty.rig_U(surveyed, mode_uncertainty.max_hz(spec.loops.parameters))
+        margins = predicted_margins(loops.designs, modal_model.rig_model(surveyed[0].article, surveyed[0].modes), U)
         summaries, counts = run_all(todo, runs.Store(spec.out), executor, "montecarlo")
     finally:
         if executor is not None:

@@ -347,3 +347,9 @@ def test_robustness_cli_predicts_the_rig(tmp_path):
         assert r["predicted_stable"] == r["rig_stable"] == ("True" if r["controller"] == "LQG" else "False"), r
     md = (out / "robustness.md").read_text()
     assert "| predicted \\ rig | rig stable | rig unstable |" in md and "agree in 14 of 14 cells" in md
+    # The rig family's U: the measured U on the table modes, the twin's on the out-of-table modes below 50 Hz.
+    u = {r["mode"]: r for r in read_csv_rows(out / "modal_uncertainty.csv")}
+    assert {n for n in u if n in MODE_NAMES} == set(MODE_NAMES)
+    oot = [r for n, r in u.items() if n not in MODE_NAMES]
+    assert oot and all(r["U_source"].startswith("twin") and 2 < float(r["nominal_hz"]) < 50 for r in oot)
+    assert "## The rig family's modal uncertainty" in md

@@ -1,0 +1,128 @@
+"""The modal uncertainty of the rig-model delta family: U for every elastic mode below the sensor band.
+
+The thesis measured U only for the six table modes (Callahan 2019, section 6: an ordinary least
+squares of each mode's frequency against the sandbags' added-mass moment tau, with
+delta = tau / tau_max). The sandbags shift the other modes too, by what their shapes carry at the
+bags. The rule (``models/ironbird/parameters.toml``, ``[uncertainty]``, with its status and
+source): each elastic out-of-table mode of the nominal article below ``out_of_table_max_hz``
+takes the thesis's own definition of U, fitted to the twin's modal survey of the seven
+configurations (the same moments and normalisation, ``rig.analysis.lft.uncertainty_coefficients``),
+each mode followed from configuration 0 by its mass-weighted MAC. The table modes keep the
+measured U; the suspension modes and the modes above the band are left as they are.
+
+Mode names are those of ``rig.analysis.modal_model.rig_model`` (``mode_<i>``: the nominal
+article's i-th mode in ascending frequency).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import scipy.optimize
+
+from rig.analysis import lft
+from rig.model.modal import RIGID_BODY_LIMIT_HZ, mac_matrix
+from rig.model.reference import CONFIG_IDS, MODE_NAMES
+from rig.paths import DEFAULT_PARAMETERS
+
+TRACK_HZ_FACTOR = 1.5  # a configuration's candidates for a tracked mode: elastic modes up to this times the band
+
+
+class UncertaintyParameterError(ValueError):
+    """The parameter file's [uncertainty] table is missing or holds an unusable value."""
+
+
+def max_hz(parameters=None) -> float:
+    """``[uncertainty] out_of_table_max_hz`` of the parameter file (Hz), validated."""
+    path = Path(DEFAULT_PARAMETERS if parameters is None else parameters)
+    table = tomllib.loads(path.read_text()).get("uncertainty")
+    where = f"{path}: [uncertainty] out_of_table_max_hz"
+    item = (table or {}).get("out_of_table_max_hz")
+    if not isinstance(item, dict) or item.get("unit") != "Hz":
+        raise UncertaintyParameterError(f"{where}: missing, or not a {{ value = ..., unit = \"Hz\" }} table")
+    value = item.get("value")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > RIGID_BODY_LIMIT_HZ:
+        raise UncertaintyParameterError(f"{where}: value {value!r} must be a number above the suspension's {RIGID_BODY_LIMIT_HZ} Hz")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class Surveyed:
+    """One configuration's article and its normal modes (``rig.model.modal.normal_modes``)."""
+
+    article: object
+    modes: object
+    moment_kg_m: float  # added-mass moment tau
+
+
+def survey(parameters=None, configurations_file=None, configs=CONFIG_IDS) -> dict[int, Surveyed]:
+    """{config: Surveyed} for the thesis's configurations (each built once; the rig check reuses them)."""
+    from rig.model import configurations, modal, params
+    from rig.model.build import build_article
+
+    prm = params.load(parameters)
+    table = configurations.load_all(prm, configurations_file)
+    out = {}
+    for c in configs:
+        cfg = configurations.get(table, c)
+        article = build_article(prm, cfg, source=str(configurations_file))
+        out[c] = Surveyed(article, modal.normal_modes(article.model, article.qpos_eq), cfg.added_mass_moment(prm))
+    return out
+
+
+def mass_mac(A: np.ndarray, B: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """Mass-weighted MAC of the columns of A (rows) and B (columns): the plain MAC of L^T a, M = L L^T."""
+    L = np.linalg.cholesky(M)
+    return mac_matrix((L.T @ A).T, (L.T @ B).T)
+
+
+def tracked_frequencies(surveyed: dict[int, Surveyed], band_hz: float) -> tuple[list[str], dict[int, np.ndarray]]:
+    """(names, {config: Hz}) of the nominal article's elastic out-of-table modes below ``band_hz``,
+    each configuration's mode assigned by MAC (one to one, on the nominal mass matrix; the
+    configurations share the degrees of freedom)."""
+    if 0 not in surveyed:
+        raise ValueError(f"tracking the out-of-table modes needs the nominal configuration 0 (have {sorted(surveyed)})")
+    m0 = surveyed[0].modes
+    f0 = np.asarray(m0.frequencies_hz)
+    table0 = set(m0.table.values())
+    rows = [i for i in range(len(f0)) if RIGID_BODY_LIMIT_HZ < f0[i] < band_hz and i not in table0]
+    freqs = {}
+    for c, s in surveyed.items():
+        f = np.asarray(s.modes.frequencies_hz)
+        table = set(s.modes.table.values())
+        cols = [j for j in range(len(f)) if RIGID_BODY_LIMIT_HZ < f[j] < TRACK_HZ_FACTOR * band_hz and j not in table]
+        if len(cols) < len(rows):
+            raise ValueError(f"configuration {c}: {len(cols)} out-of-table modes below {TRACK_HZ_FACTOR * band_hz:g} Hz "
+                             f"to follow the nominal's {len(rows)}")
+        mac = mass_mac(m0.shapes[:, rows], s.modes.shapes[:, cols], m0.M)
+        r, k = scipy.optimize.linear_sum_assignment(-mac)
+        freqs[c] = f[np.asarray(cols)[k[np.argsort(r)]]]
+    return [f"mode_{i}" for i in rows], freqs
+
+
+TABLE_HEADER = ("mode", "nominal_hz", "U", "U_source", "U_twin_fit", "twin_fit_r2")
+
+
+def coefficient_table(surveyed: dict[int, Surveyed], band_hz: float) -> list[tuple]:
+    """TABLE_HEADER rows: each mode the family perturbs, the U it takes and where from, beside the
+    twin's own fit (for the table modes the check of the rule: the twin's fit against the measured U)."""
+    moments = {c: s.moment_kg_m for c, s in surveyed.items()}
+    m0 = surveyed[0].modes
+    table = {c: [s.modes.frequencies_hz[s.modes.table[n]] for n in MODE_NAMES] for c, s in surveyed.items()}
+    measured = lft.measured_U(MODE_NAMES)
+    rows = [(r["name"], float(m0.frequencies_hz[m0.table[r["name"]]]), measured[r["name"]], "measured (Table A, thesis)", r["U"], r["r2"])
+            for r in lft.uncertainty_coefficients(moments, table)]
+    names, freqs = tracked_frequencies(surveyed, band_hz)
+    if names:
+        rows += [(r["name"], float(m0.frequencies_hz[int(r["name"].split("_")[1])]), r["U"], "twin fit (out of table)", r["U"], r["r2"])
+                 for r in lft.uncertainty_coefficients(moments, freqs, names=names)]
+    return rows
+
+
+def rig_U(surveyed: dict[int, Surveyed], band_hz: float) -> dict[str, float]:
+    """The rig-model family's U: the measured U on the table modes, the twin's fitted U on the
+    elastic out-of-table modes below ``band_hz`` (names as in ``modal_model.rig_model``)."""
+    return {r[0]: r[2] for r in coefficient_table(surveyed, band_hz)}
