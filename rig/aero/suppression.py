@@ -418,3 +418,44 @@ def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.Emulat
     if name == "FS-Hinf":
         return lambda U: hinf(model, float(U), density, name=name)[0]
     return lambda U: lqg(model, float(U), density, name=name)
+
+
+def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0, 2.0), parameters=None):
+    """The analysis's closed-loop flutter speeds: {(config, law): (speed m/s or None, frequency Hz
+    or None, note)}, each law redesigned at every speed of ``speeds`` (m/s) and closed on the
+    configuration's own aeroelastic model in the rig's sampled loop; law "none" is the open loop
+    (on a 0.25 m/s grid). A law that cannot be designed at a speed ends its search there (note
+    "design limit")."""
+    import rig
+    from rig.aero import ironbird, tunnel
+    from rig.model import params as pm
+
+    prm = pm.load(parameters) if parameters else pm.load()
+    aero = ironbird.aero_parameters(prm.source)
+    rho = aero["density"]
+    setup = ironbird.FlutterSetup(prm, aero, aero["mach"], rho, [10.0, 20.0])
+
+    def model(c):
+        article = rig.build_article(prm, setup.configuration(c))
+        return emulation.build(tunnel.build(setup, c, article), article)
+
+    nominal = model(0)
+    out = {}
+    for c in configs:
+        em = nominal if c == 0 else model(c)
+        out[(c, "none")] = (*closed_loop_flutter(em, rho, np.arange(speeds[0] - 5, speeds[0] + 15, 0.25), lambda U: None), "")
+        for law in laws:
+            design, done = scheduled(law, em, nominal, rho), []
+
+            def tracked(U, design=design, done=done):
+                ctrl = design(U)
+                done.append(U)
+                return ctrl
+
+            try:
+                v, f = closed_loop_flutter(em, rho, speeds, tracked)
+                out[(c, law)] = (v, f, "" if v is not None else f"stable up to {speeds[-1]:g} m/s")
+            except ValueError:  # no admissible design at some speed
+                last = f"stable up to {done[-1]:g} m/s, " if done else ""
+                out[(c, law)] = (None, None, f"{last}no design above")
+    return out

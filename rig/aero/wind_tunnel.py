@@ -342,9 +342,10 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES else None
     design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
         controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
+    laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
     out = Path(out)
     results, files = [], []
-    for U in speeds:
+    for U, law in zip(speeds, laws):
         p_pre = root_at(tm, density, U, p_rfa, watched.mode)
         p_part = None if partner is None else root_at(tm, density, U, p_rfa, partner)
         f_burst = abs(p_pre.imag) / (2 * np.pi)
@@ -355,7 +356,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         if antisymmetric(watched.name):
             b[:, 1] *= -1
         volts[:len(b)] = b
-        ctrl = design(U)
+        ctrl = law
         limits = flutter_interlock(burst_s, p_pre)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
