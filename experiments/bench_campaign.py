@@ -1,14 +1,16 @@
 """Benchmark: the campaign on one worker against several, side by side, and Monte Carlo throughput.
 
-    ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers N]
-                            [--samples N]
+    ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers 1,N,...]
+                            [--samples N] [--simulate 4,8,16]
 
 Runs the same campaign (the configurations given, all three signals, open loop and the
-controllers) into fresh temporary folders with ``--workers 1`` (in this process) and with
-``--workers N`` (a local Dask cluster, default this machine's cores), then a Monte Carlo of
-``--samples`` draws on N workers, and prints wall times, runs per minute and the speed-up. The
-two campaigns must give identical tables; the benchmark says so or fails. The wall times include
-controller design and, for the cluster, starting its workers; the runs' own time is shown apart.
+controllers) into fresh temporary folders with each ``--workers`` count (1: in this process;
+more: a local Dask cluster; one number N means 1,N; default 1 and this machine's cores), then a
+Monte Carlo of ``--samples`` draws on the largest count, and prints wall times, runs per minute
+and the speed-up over one worker. The campaigns must give identical tables; the benchmark says so
+or fails. The wall times include controller design and, for a cluster, starting its workers; the
+runs' own time is shown apart. ``--simulate``: what clusters of those sizes would take, simulated
+from the one-worker run's measured costs (``rig.campaign.scaling``; not a measurement).
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ from pathlib import Path
 from rig.campaign import executor, runs
 from rig.campaign.driver import CampaignSpec, LoopRequest, run_campaign
 from rig.campaign.montecarlo import MonteCarloSpec, run_montecarlo
-from rig.experiments.common import config_list, loop_list
+from rig.campaign.scaling import simulate
+from rig.experiments.common import config_list, loop_list, positive_int
 from rig.report.campaign import norm_rows
 
 
@@ -35,9 +38,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--configs", type=config_list, default=[0, 1, 2], help="configurations (default 0,1,2)")
     p.add_argument("--controllers", type=loop_list, default=["LQGF", "InvSens"], help="controllers besides the open loop (default LQGF,InvSens)")
     p.add_argument("--duration", type=float, default=12.0, help="run length (s, default 12, the campaign's)")
-    p.add_argument("--workers", type=int, default=executor.default_workers(), help="workers of the parallel run (default: the cores)")
+    p.add_argument("--workers", type=worker_counts, default=worker_counts(str(executor.default_workers())),
+                   help="worker counts to run, e.g. 1,2 (default 1 and the cores; one number N means 1,N)")
     p.add_argument("--samples", type=int, default=4, help="Monte Carlo draws (default 4; 0 skips it)")
+    p.add_argument("--simulate", type=worker_counts, default=[], help="cluster sizes to simulate from the measured costs, e.g. 4,8,16")
     return p
+
+
+def worker_counts(text: str) -> list[int]:
+    """'N' (1 and N) or 'A,B,...' -> sorted distinct worker counts, 1 first."""
+    counts = sorted({positive_int(t) for t in text.split(",")})
+    return counts if len(counts) > 1 or counts == [1] else [1] + counts
 
 
 def _timed(fn, spec):
@@ -51,37 +62,58 @@ def _timed(fn, spec):
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     loops = LoopRequest(args.controllers)
+    counts = args.workers if 1 in args.workers else [1] + args.workers  # the speed-up's reference
     with tempfile.TemporaryDirectory(prefix="ironbird-bench-") as tmp:
         tmp = Path(tmp)
         results = {}
-        for w in (1, args.workers):
+        for w in counts:
             spec = CampaignSpec(out=tmp / f"w{w}", configs=args.configs, signals=list(runs.SIGNALS), loops=loops,
                                 duration_s=args.duration, workers=w)
             results[w] = _timed(run_campaign, spec)
-        same = norm_rows(results[1][1].summaries) == norm_rows(results[args.workers][1].summaries)
+        same = all(norm_rows(results[1][1].summaries) == norm_rows(r.summaries) for _, r in results.values())
         mc = None
         if args.samples > 0:
             mc = _timed(run_montecarlo, MonteCarloSpec(out=tmp / "mc", samples=args.samples, loops=loops,
-                                                       duration_s=args.duration, workers=args.workers))
+                                                       duration_s=args.duration, workers=counts[-1]))
     n = len(results[1][1].summaries)
     print(f"ironbird bench-campaign: {n} runs of {args.duration:g} s (+0.5 s tare); configurations "
           f"{','.join(map(str, args.configs))}, 3 signals, OL + {','.join(args.controllers)}")
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}")
+    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+          f"load average {os.getloadavg()[0]:.1f} at the end")
     print()
-    print("| executor | wall (s) | runs alone (s) | runs/min | speed-up |")
-    print("|---|---|---|---|---|")
+    print("| executor | wall (s) | design (s) | runs alone (s) | runs/min | speed-up |")
+    print("|---|---|---|---|---|---|")
     wall1 = results[1][0]
     for w, (wall, result) in results.items():
         where = " (in process)" if w == 1 else " (local Dask cluster)"
-        print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x |")
+        print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {sum(result.loops.design_s.values()):.1f} | "
+              f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x |")
     if mc is not None:
         wall, result = mc
-        print(f"| Monte Carlo, {args.samples} draws (+ nominal), {args.workers} workers | {wall:.1f} | {result.counts['wall_s']:.1f} | "
-              f"{len(result.summaries) / wall * 60:.1f} | - |")
-    print(f"\ntables from 1 and {args.workers} workers identical: {same}")
+        print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers | {wall:.1f} | "
+              f"{sum(result.loops.design_s.values()):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - |")
+    print(f"\ntables from {', '.join(map(str, results))} workers identical: {same}")
     print("(wall times include controller design and, for the cluster, starting its worker processes)")
+    if args.simulate:
+        _print_simulated(results, args.simulate)
     return 0 if same else 1
 
+
+def _print_simulated(results, sizes) -> None:
+    """The one-worker run's per-run and design costs scheduled on larger clusters (simulated)."""
+    wall1, r1 = results[1]
+    names = r1.loops.names
+    run_s = [(names.index(s["spec"]["loop"]), s["wall_s"]) for s in r1.summaries]
+    design = [r1.loops.design_s.get(n, 0.0) for n in names[1:]]
+    start = max((r.counts["start_s"] for w, (_, r) in results.items() if w > 1), default=0.0)
+    store = r1.counts["store_s"] / max(1, r1.counts["ran"])
+    print(f"\nSIMULATED, not measured (rig.campaign.scaling): the 1-worker run's costs ({sum(c for _, c in run_s):.1f} s of runs, "
+          f"{sum(design):.1f} s of design, {store * 1000:.0f} ms to store a run) on W workers, cluster start {start:.1f} s:")
+    print("| workers | wall (s) | speed-up over 1 worker measured | limited by |")
+    print("|---|---|---|---|")
+    for w in sizes:
+        sim = simulate(run_s, design, w, startup_s=start, store_s=store)
+        print(f"| {w} | {sim.wall_s:.1f} | {wall1 / sim.wall_s:.2f}x | {sim.bound} |")
 
 if __name__ == "__main__":
     sys.exit(main())

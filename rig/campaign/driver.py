@@ -41,6 +41,8 @@ class Loops:
     loops: list[tuple[str, object]]
     failed: list[str] = field(default_factory=list)
     designs: dict = field(default_factory=dict)
+    full: object = None  # the rig's full model of the nominal configuration, when a design built it
+    design_s: dict = field(default_factory=dict)  # wall time (s) of each design, the design model's build in the first
 
     @property
     def names(self) -> list[str]:
@@ -70,14 +72,21 @@ def load_inputs(request: LoopRequest):
     return prm, configs
 
 
-def prepare_loops(request: LoopRequest, progress: bool = True) -> Loops:
+LoopReady = Callable[[str, object], None]  # (name, DiscreteController or None): a loop is ready to run
+
+
+def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady | None = None) -> Loops:
     """The open loop, the controller files (refused at once when bad), then the suite's designs
-    (a failed design is left out with its cause). Nothing is written (``save_loops`` does, once
+    (a failed design is left out with its cause), ``ready`` called with each loop as soon as it
+    is made (a campaign starts its runs meanwhile). Nothing is written (``save_loops`` does, once
     the folder is claimed)."""
+    from tqdm import tqdm
+
     from rig.controllers import suite
     from rig.controllers.sources import ModelError, design_models
     from rig.experiment import DiscreteController, RigInputError, check_controller
 
+    ready = ready or (lambda name, c: None)
     items = list(suite.NAMES) if request.controllers is None else request.controllers
     loops: list[tuple[str, object]] = [(runs.OPEN_LOOP, None)]
     for item in (i for i in items if i.endswith(".npz")):  # files first: a bad one is refused before designing
@@ -87,25 +96,30 @@ def prepare_loops(request: LoopRequest, progress: bool = True) -> Loops:
         except (RigInputError, ValueError) as exc:
             raise Refused(f"--controllers: {exc}") from None
         loops.append((c.name, c))
-    failed, designs, names = [], {}, [i for i in items if not i.endswith(".npz")]
+    for name, c in loops:
+        ready(name, c)
+    failed, designs, names, full, took = [], {}, [i for i in items if not i.endswith(".npz")], None, {}
     if names:
+        t = time.perf_counter()
         try:
-            model = design_models(request.model_source, request.identified, request.parameters, request.configurations)[0]
+            model, full, _ = design_models(request.model_source, request.identified, request.parameters, request.configurations)
         except (ModelError, ValueError, OSError) as exc:
             raise Refused(f"--model-source {request.model_source}: {exc}") from None
-        made, causes = suite.design_all(names, model, progress=progress)
-        for name in names:
+        for name in tqdm(names, desc="designs", unit="controller", leave=False, disable=not progress):
+            made, causes = suite.design_all([name], model)
+            took[name], t = time.perf_counter() - t, time.perf_counter()
             if name in causes:
                 cause = causes[name]
                 failed.append(cause if cause.startswith(name) else f"{name}: {cause}")
                 continue
             designs[name] = made[name]
             loops.append((name, made[name].discrete()))
+            ready(*loops[-1])
     seen = [n for n, _ in loops]
     dup = sorted({n for n in seen if seen.count(n) > 1})
     if dup:
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
-    return Loops(loops, failed, designs)
+    return Loops(loops, failed, designs, full, took)
 
 
 def save_loops(loops: Loops, out: Path) -> None:
@@ -117,14 +131,42 @@ def save_loops(loops: Loops, out: Path) -> None:
 def make_tasks(targets, signals, loops: Loops, settings: runs.Settings, prm, modal_frequencies: bool = False) -> list[dict]:
     """One task per configuration x signal x loop (in that nesting order); with
     ``modal_frequencies`` the open-loop task also surveys the article's table modes."""
-    out = []
-    for cfg in targets:
-        for signal in signals:
-            for name, c in loops.loops:
-                out.append({"spec": runs.make_spec(cfg, name, c, signal, settings, prm), "params": prm,
-                            "controller": None if c is None else runs.controller_arrays(c),
-                            "modal_frequencies": modal_frequencies and c is None})
-    return out
+    return [task for cfg in targets for signal in signals for name, c in loops.loops
+            for task in loop_tasks([cfg], [signal], name, c, settings, prm, modal_frequencies)]
+
+
+def loop_tasks(targets, signals, name: str, controller, settings: runs.Settings, prm, modal_frequencies: bool = False) -> list[dict]:
+    """One loop's tasks, configuration x signal."""
+    arrays = None if controller is None else runs.controller_arrays(controller)
+    return [{"spec": runs.make_spec(cfg, name, controller, signal, settings, prm), "params": prm, "controller": arrays,
+             "modal_frequencies": modal_frequencies and controller is None} for cfg in targets for signal in signals]
+
+
+class Submitter:
+    """Starts each loop's runs as the loop is ready (``prepare_loops(ready=submitter)``), on a
+    cluster only: its workers run the open loop while this process designs the controllers. In
+    this process (one worker) nothing runs before ``run_all``, as before. Runs already stored
+    are not submitted."""
+
+    def __init__(self, executor: tasks.Executor, store: runs.Store, targets, signals, settings: runs.Settings, prm,
+                 modal_frequencies: bool = False):
+        self.batch = executor.batch(runs.execute)
+        self.store, self.overlap = store, executor.client is not None
+        self.args = (targets, signals, settings, prm, modal_frequencies)
+        self.index: dict[str, int] = {}  # run key -> index in the batch
+        self.started: float | None = None
+
+    def __call__(self, name: str, controller) -> None:
+        if self.overlap:
+            targets, signals, settings, prm, mf = self.args
+            self.submit(loop_tasks(targets, signals, name, controller, settings, prm, mf))
+
+    def submit(self, todo: list[dict]) -> None:
+        todo = [t for t in todo if t["spec"].key not in self.index and self.store.load(t["spec"].key) is None]
+        if todo and self.started is None:
+            self.started = time.perf_counter()
+        for t, i in zip(todo, self.batch.add(todo, names=[t["spec"].key for t in todo])):
+            self.index[t["spec"].key] = i
 
 
 def manifest(kind: str, loops: Loops, settings: runs.Settings, prm, model_source: str, **extra) -> dict:
@@ -139,24 +181,33 @@ Recorder = Callable[[dict, dict, Path], None]  # (task, result, runs folder): e.
 
 
 def run_all(specs_tasks: list[dict], store: runs.Store, executor: tasks.Executor, desc: str,
-            recorder: Recorder | None = None) -> tuple[list[dict], dict]:
-    """Run the tasks whose results are not stored yet; returns (summaries in task order, counts:
-    reused, ran, wall_s)."""
+            recorder: Recorder | None = None, submitted: Submitter | None = None) -> tuple[list[dict], dict]:
+    """Run the tasks whose results are not stored yet (those ``submitted`` already runs are not
+    submitted again); returns (summaries in task order, counts: reused, ran, wall_s from the
+    first run's submission, store_s storing the results)."""
     summaries: list[dict | None] = [store.load(t["spec"].key) for t in specs_tasks]
     todo = [i for i, s in enumerate(summaries) if s is None]
-    counts = {"reused": len(specs_tasks) - len(todo), "ran": 0}
-    t0 = time.perf_counter()
+    counts = {"reused": len(specs_tasks) - len(todo), "ran": 0, "store_s": 0.0}
+    sub = submitted or Submitter(executor, store, [], [], None, None)
+    sub.submit([specs_tasks[i] for i in todo])
+    where: dict[int, list[int]] = {}  # batch index -> task indices (a repeated specification runs once)
+    for i in todo:
+        where.setdefault(sub.index[specs_tasks[i]["spec"].key], []).append(i)
     bar = tqdm(total=len(todo), desc=desc, unit="run")
-    stream = executor.run(runs.execute, [specs_tasks[i] for i in todo], names=[specs_tasks[i]["spec"].key for i in todo])
-    for j, result in stream:
-        i = todo[j]
-        summaries[i] = store.save(result)
-        if recorder is not None and result["run"] is not None:
-            recorder(specs_tasks[i], result, store.runs)
-        counts["ran"] += 1
-        bar.update(1)
+    for j, result in sub.batch:
+        if j not in where:
+            continue  # submitted early, then not needed (cannot happen with the loops as designed)
+        t = time.perf_counter()
+        summary = store.save(result)
+        counts["store_s"] += time.perf_counter() - t
+        for i in where[j]:
+            summaries[i] = summary
+            if recorder is not None and result["run"] is not None:
+                recorder(specs_tasks[i], result, store.runs)
+            counts["ran"] += 1
+            bar.update(1)
     bar.close()
-    counts["wall_s"] = time.perf_counter() - t0
+    counts["wall_s"] = time.perf_counter() - (sub.started or time.perf_counter())
     return summaries, counts
 
 
@@ -203,14 +254,17 @@ def run_campaign(spec: CampaignSpec, recorder: Recorder | None = None) -> Campai
         settings = runs.Settings(duration_s=spec.duration_s, seed=spec.seed, hardware_seed=spec.hardware_seed)
         prm, configs = load_inputs(spec.loops)
         executor = open_executor(spec.workers, spec.scheduler)
-        loops = prepare_loops(spec.loops)
-        todo = make_tasks([configs[c] for c in spec.configs], spec.signals, loops, settings, prm)
+        targets, store = [configs[c] for c in spec.configs], runs.Store(spec.out)
+        submitter = Submitter(executor, store, targets, spec.signals, settings, prm)
+        loops = prepare_loops(spec.loops, ready=submitter)
+        todo = make_tasks(targets, spec.signals, loops, settings, prm)
         runs.claim_folder(spec.out, manifest("campaign", loops, settings, prm, spec.loops.model_source, configs=spec.configs,
                                              signals=spec.signals,
                                              configurations={str(c): runs.configuration_dict(configs[c]) for c in spec.configs}),
                           "campaign")
         save_loops(loops, spec.out)
-        summaries, counts = run_all(todo, runs.Store(spec.out), executor, "campaign", recorder)
+        summaries, counts = run_all(todo, store, executor, "campaign", recorder, submitter)
+        counts["start_s"] = executor.start_s
     finally:
         if executor is not None:
             executor.close()

@@ -16,6 +16,8 @@ from __future__ import annotations
 import logging
 import os
 import re
+import time
+import uuid
 from concurrent.futures import CancelledError
 from typing import Callable, Iterator, Sequence
 
@@ -76,6 +78,7 @@ class Executor:
     def __init__(self, workers: int = 1, scheduler: str | None = None, warm: Callable | None = None):
         self.cluster = self.client = None
         self.workers = check_workers(workers)
+        t = time.perf_counter()
         if scheduler is not None:
             self.client = connect(scheduler)
         elif self.workers > 1:
@@ -83,42 +86,17 @@ class Executor:
             if warm is not None:
                 self._warming = [self.client.submit(warm, workers=[w], pure=False, allow_other_workers=False)
                                  for w in self.client.scheduler_info()["workers"]]
+        self.start_s = time.perf_counter() - t  # s to start the cluster or connect (its workers may still be warming)
 
     def run(self, fn: Callable, payloads: Sequence, names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
         """Yield (index into ``payloads``, fn(payload)) as each task completes."""
-        if not payloads:
-            return
-        if self.client is None:
-            for i, p in enumerate(payloads):
-                yield i, fn(p)
-            return
-        from dask.distributed import as_completed
+        batch = self.batch(fn)
+        batch.add(payloads, names)
+        yield from batch
 
-        kw = {"key": [f"{fn.__name__}-{n}" for n in names]} if names is not None else {}
-        # Payloads go to the workers as data, not inside the task graph (identification's records
-        # are tens of MB: embedded, every one would travel with the graph), and to every worker,
-        # so that a lost worker loses no payload and Dask can rerun its task elsewhere.
-        data = self.client.scatter(list(payloads), broadcast=True)
-        futures = self.client.map(fn, data, pure=False, **kw)
-        index = {f.key: i for i, f in enumerate(futures)}
-        retries = {i: 0 for i in range(len(payloads))}
-        pending = as_completed(futures, loop=self.client.loop)
-        for fut in pending:
-            i = index[fut.key]
-            try:
-                result = fut.result()
-            except CancelledError:
-                # A worker lost with the only copy of a payload (a restarted worker holds none):
-                # send the payload again, with its task, a bounded number of times.
-                if retries[i] >= MAX_RESUBMITS:
-                    raise
-                retries[i] += 1
-                again = self.client.submit(fn, payloads[i], pure=False,
-                                           key=f"{fn.__name__}-{names[i] if names else i}-retry{retries[i]}")
-                index[again.key] = i
-                pending.add(again)
-                continue
-            yield i, result
+    def batch(self, fn: Callable) -> "Batch":
+        """An empty ``Batch`` of ``fn`` tasks on this executor."""
+        return Batch(self, fn)
 
     def close(self) -> None:
         if self.client is not None:
@@ -139,3 +117,66 @@ def run_tasks(fn: Callable, payloads: Sequence, *, workers: int = 1, scheduler: 
     """``Executor(workers, scheduler).run(fn, payloads, names)``, the executor closed at the end."""
     with Executor(workers, scheduler) as ex:
         yield from ex.run(fn, payloads, names)
+
+
+class Batch:
+    """Tasks of one function added in parts while the first ones already run: ``add`` submits at
+    once (on a cluster; in this process nothing runs until iterated), iterating yields (index in
+    the order added, result) in completion order until every task added so far is done. A
+    campaign adds its open-loop runs, designs its controllers meanwhile, adds theirs, then
+    iterates."""
+
+    def __init__(self, executor: Executor, fn: Callable):
+        self.executor, self.fn = executor, fn
+        self.payloads: list = []
+        self.names: list[str] = []
+        self._futures: list = []
+
+    def __len__(self) -> int:
+        return len(self.payloads)
+
+    def add(self, payloads: Sequence, names: Sequence[str] | None = None) -> range:
+        """Submit ``payloads``; returns their indices."""
+        first = len(self.payloads)
+        payloads = list(payloads)
+        self.payloads += payloads
+        self.names += [str(first + i) for i in range(len(payloads))] if names is None else list(names)
+        client = self.executor.client
+        if client is not None and payloads:
+            # Payloads go to the workers as data, not inside the task graph (identification's records
+            # are tens of MB: embedded, every one would travel with the graph), and to every worker,
+            # so that a lost worker loses no payload and Dask can rerun its task elsewhere.
+            data = client.scatter(payloads, broadcast=True)
+            kw = {"key": [f"{self.fn.__name__}-{n}" for n in names]} if names is not None else {}  # else Dask's unique keys
+            self._futures += client.map(self.fn, data, pure=False, **kw)
+        return range(first, len(self.payloads))
+
+    def __iter__(self) -> Iterator[tuple[int, object]]:
+        client = self.executor.client
+        if client is None:
+            for i, p in enumerate(self.payloads):
+                yield i, self.fn(p)
+            return
+        if not self._futures:
+            return
+        from dask.distributed import as_completed
+
+        index = {f.key: i for i, f in enumerate(self._futures)}
+        retries = dict.fromkeys(range(len(self.payloads)), 0)
+        pending = as_completed(self._futures, loop=client.loop)
+        for fut in pending:
+            i = index[fut.key]
+            try:
+                result = fut.result()
+            except CancelledError:
+                # A worker lost with the only copy of a payload (a restarted worker holds none):
+                # send the payload again, with its task, a bounded number of times.
+                if retries[i] >= MAX_RESUBMITS:
+                    raise
+                retries[i] += 1
+                again = client.submit(self.fn, self.payloads[i], pure=False,
+                                      key=f"{self.fn.__name__}-{self.names[i]}-retry{retries[i]}-{uuid.uuid4().hex[:8]}")
+                index[again.key] = i
+                pending.add(again)
+                continue
+            yield i, result

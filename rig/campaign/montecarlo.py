@@ -6,6 +6,7 @@ its stability checked against the rig."""
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -13,7 +14,8 @@ import numpy as np
 
 from rig.analysis.disturbance_gain import BANDS_HZ
 from rig.campaign import runs
-from rig.campaign.driver import Execution, Loops, load_inputs, make_tasks, manifest, open_executor, prepare_loops, run_all, save_loops
+from rig.campaign.driver import (Execution, Loops, Submitter, load_inputs, make_tasks, manifest, open_executor, prepare_loops,
+                                 run_all, save_loops)
 from rig.tables import write_csv
 
 HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status",
@@ -63,6 +65,28 @@ def predicted_margins(designs: dict, full) -> dict[str, tuple[float, float, list
     return out
 
 
+class Margins(threading.Thread):
+    """``predicted_margins`` on a thread (``start``) or here (``run``); ``result`` returns them or
+    raises what the sweep raised."""
+
+    def __init__(self, designs: dict, full):
+        super().__init__(daemon=True, name="montecarlo-margins")
+        self.args, self.value, self.error = (designs, full), None, None
+
+    def run(self) -> None:
+        try:
+            self.value = predicted_margins(*self.args)
+        except BaseException as exc:  # noqa: BLE001 - re-raised by result() in the caller's thread
+            self.error = exc
+
+    def result(self) -> dict:
+        if self.ident is not None:
+            self.join()
+        if self.error is not None:
+            raise self.error
+        return self.value
+
+
 def fitted_delta(freqs: dict, nominal: dict, names: list[str]) -> float:
     """The modal delta of a draw: least squares of its table-mode frequencies (Hz) against the
     nominal configuration's, with the measured U of ``names``."""
@@ -98,20 +122,30 @@ def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
     from rig.model.build import build_article
     from rig.model.configurations import random_configurations
 
-    executor = None
+    executor = margins_thread = None
     try:
         settings = runs.Settings(duration_s=spec.duration_s, seed=spec.seed, hardware_seed=spec.hardware_seed)
         prm, configs = load_inputs(spec.loops)
         draws = random_configurations(configs, prm, spec.samples, spec.draw_seed)
         executor = open_executor(spec.workers, spec.scheduler)
-        loops = prepare_loops(spec.loops)
-        targets = [configs[0]] + draws  # the nominal article for the reference frequencies and norms
+        targets, store = [configs[0]] + draws, runs.Store(spec.out)  # the nominal article for the reference frequencies and norms
+        submitter = Submitter(executor, store, targets, [spec.signal], settings, prm, modal_frequencies=True)
+        loops = prepare_loops(spec.loops, ready=submitter)
         todo = make_tasks(targets, [spec.signal], loops, settings, prm, modal_frequencies=True)
         runs.claim_folder(spec.out, manifest("montecarlo", loops, settings, prm, spec.loops.model_source, samples=spec.samples,
                                              draw_seed=spec.draw_seed, signal=spec.signal), "montecarlo")
         save_loops(loops, spec.out)
-        margins = predicted_margins(loops.designs, modal_model.rig_model(build_article(prm, configs[0])))
-        summaries, counts = run_all(todo, runs.Store(spec.out), executor, "montecarlo")
+        full = loops.full  # the design's nominal article, built once
+        if full is None and loops.designs:
+            full = modal_model.rig_model(build_article(prm, configs[0]))
+        margins_thread = Margins(loops.designs, full)
+        if executor.client is None:
+            margins_thread.run()  # one worker: here, before the runs, as one core would
+        else:
+            margins_thread.start()  # this process is idle while the cluster runs: the sweeps go meanwhile
+        summaries, counts = run_all(todo, store, executor, "montecarlo", submitted=submitter)
+        counts["start_s"] = executor.start_s
+        margins = margins_thread.result()
     finally:
         if executor is not None:
             executor.close()

@@ -172,6 +172,27 @@ def article_for(params: Parameters, config: Configuration):
     return _ARTICLES[key]
 
 
+_CONTROLLERS: dict[str, object] = {}
+
+
+def controller_for(arrays: dict | None):
+    """The DiscreteController of ``controller_arrays``, cached per process by its digest (a warm
+    worker rebuilds each loop's controller once per campaign; the loop resets its state at each
+    run's start); None for the open loop."""
+    from rig.experiment import DiscreteController
+
+    if arrays is None:
+        return None
+    key = digest(arrays)
+    if key not in _CONTROLLERS:
+        if len(_CONTROLLERS) >= _ARTICLE_CACHE:
+            _CONTROLLERS.pop(next(iter(_CONTROLLERS)))
+        a = arrays
+        _CONTROLLERS[key] = DiscreteController(np.array(a["A"]), np.array(a["B"]), np.array(a["C"]), np.array(a["D"]), a["dt"],
+                                               name=a["name"], output_unit=a["output_unit"])
+    return _CONTROLLERS[key]
+
+
 def warm() -> None:
     """Import what a run needs (a worker's first task then starts simulating at once)."""
     import importlib
@@ -195,7 +216,7 @@ def execute(task: dict) -> dict:
     A Python error inside the run is caught and returned as status ``failed: ...`` (the
     campaign goes on and reports it); an interlock trip is status ``aborted: ...`` with no norms.
     """
-    from rig.experiment import DISTURBANCE_AO, DiscreteController, Rig
+    from rig.experiment import DISTURBANCE_AO, Rig
 
     spec: RunSpec = task["spec"]
     t0 = time.perf_counter()
@@ -204,9 +225,7 @@ def execute(task: dict) -> dict:
         settings = Settings(**spec.settings)
         config = configuration_from_dict(spec.configuration)
         article = article_for(task["params"], config)
-        c = task["controller"]
-        controller = None if c is None else DiscreteController(np.array(c["A"]), np.array(c["B"]), np.array(c["C"]), np.array(c["D"]),
-                                                                c["dt"], name=c["name"], output_unit=c["output_unit"])
+        controller = controller_for(task["controller"])
         rig = Rig(article, hardware_seed=settings.hardware_seed)
         volts = settings.signal_volts(spec.signal, spec.seed)
         run = rig.run(volts, controller, seed=spec.seed, metadata={

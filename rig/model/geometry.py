@@ -7,12 +7,29 @@ for the parts' mass properties (MuJoCo integrates the closed meshes: ``inertia="
 
 from __future__ import annotations
 
+import functools
 import io
 
 import numpy as np
 import trimesh
 
 
+def _reused(fn):
+    """Memoise a part by its arguments (m), per process: the parts depend on the parameters only,
+    not on the sandbags or the stingers' housings, and their convex hulls were most of a build
+    (a build makes every part three times; a campaign's worker or a Monte Carlo builds many
+    configurations). Each call returns its own copy, so a caller may change it."""
+    memo = functools.lru_cache(maxsize=512)(fn)
+
+    @functools.wraps(fn)
+    def part(*args):
+        return memo(*args).copy()
+
+    part.cache_clear = memo.cache_clear
+    return part
+
+
+@_reused
 def tapered_plate(length: float, chord0: float, chord1: float, t0: float, t1: float, side: float) -> trimesh.Trimesh:
     """A wing-sheet segment from y=0 to y=side*length, chord centred on x=0.
 
@@ -29,6 +46,7 @@ def tapered_plate(length: float, chord0: float, chord1: float, t0: float, t1: fl
     return mesh
 
 
+@_reused
 def edge_flange(length: float, chord0: float, chord1: float, t0: float, t1: float, depth: float, side: float, edge: float) -> trimesh.Trimesh:
     """The flange bent down along the leading (edge=+1) or trailing (edge=-1) edge of a segment."""
     y1 = side * length
@@ -43,6 +61,7 @@ def edge_flange(length: float, chord0: float, chord1: float, t0: float, t1: floa
     return mesh
 
 
+@_reused
 def box_tube(length: float, width: float, height: float, wall: float, direction: float) -> trimesh.Trimesh:
     """A welded rectangular box section from x=0 to x=direction*length, one closed shell."""
     def ring(x: float, w: float, h: float) -> list[tuple[float, float, float]]:
@@ -63,6 +82,7 @@ def box_tube(length: float, width: float, height: float, wall: float, direction:
     return mesh
 
 
+@_reused
 def centred_tube(length: float, width: float, height: float, wall: float) -> trimesh.Trimesh:
     """Box section centred on the origin along x (the wing box)."""
     mesh = box_tube(length, width, height, wall, 1.0)
@@ -70,10 +90,12 @@ def centred_tube(length: float, width: float, height: float, wall: float) -> tri
     return mesh
 
 
+@_reused
 def plate(extents: tuple[float, float, float], centre: tuple[float, float, float]) -> trimesh.Trimesh:
     return trimesh.creation.box(extents=extents, transform=trimesh.transformations.translation_matrix(centre))
 
 
+@_reused
 def round_tube(length: float, diameter: float, wall: float, base: tuple[float, float, float]) -> trimesh.Trimesh:
     """A vertical steel tube standing on ``base`` (a leg)."""
     mesh = trimesh.creation.annulus(r_min=diameter / 2 - wall, r_max=diameter / 2, height=length, sections=24)

@@ -329,10 +329,18 @@ def test_a_folder_of_another_specification_is_refused(serial, capsys):
 
 # ---------------------------------------------------------------- Monte Carlo
 
-def test_montecarlo_reports_distributions_and_margins(tmp_path):
-    out = tmp_path / "mc"
-    assert cli.main(["montecarlo", "--samples", "2", "--out", str(out), "--controllers", "LQGF", "--duration", "5",
-                     "--workers", "1", "--plots", "off"]) == 0
+MC_SMALL = ["montecarlo", "--samples", "2", "--controllers", "LQGF", "--duration", "5", "--plots", "off"]
+
+
+@pytest.fixture(scope="module")
+def mc_serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mc")
+    assert cli.main(MC_SMALL + ["--out", str(out), "--workers", "1"]) == 0
+    return out
+
+
+def test_montecarlo_reports_distributions_and_margins(mc_serial):
+    out = mc_serial
     rows = read_csv(out / "montecarlo.csv")
     assert len(rows) == 2 * 2 * 3 and {r["draw"] for r in rows} == {"0", "1"}
     summary = {(r["controller"], r["band"]): r for r in read_csv(out / "montecarlo_summary.csv")}
@@ -349,6 +357,16 @@ def test_montecarlo_reports_distributions_and_margins(tmp_path):
     draws = read_csv(out / "draws.csv")
     assert len(draws) == 2 and "bending_1_sym_hz" in draws[0]
     assert json.loads((out / "montecarlo.json").read_text())["samples"] == 2
+
+
+def test_montecarlo_on_a_cluster_gives_identical_tables(mc_serial, tmp_path):
+    """Two workers: the open loop's runs start while the controller is designed, the margins are
+    swept while the runs go; the tables are those of one worker."""
+    out = tmp_path / "mc2"
+    assert cli.main(MC_SMALL + ["--out", str(out), "--workers", "2"]) == 0
+    for name in ("montecarlo.csv", "montecarlo_summary.csv", "draws.csv"):
+        assert (out / name).read_text() == (mc_serial / name).read_text(), name
+    assert sorted(p.name for p in (out / "runs").glob("*.json")) == sorted(p.name for p in (mc_serial / "runs").glob("*.json"))
 
 
 @pytest.mark.slow

@@ -1,0 +1,59 @@
+"""What a larger cluster would give a campaign: a list-scheduling simulation from measured costs.
+
+Not a measurement. The model: the client designs the loops one after the other (``design_s``, one
+per loop, in order), each loop's runs become ready when its design is done (the open loop's at
+once), and ``workers`` single-threaded workers take the ready runs in submission order, each run
+taking the wall time it took on one worker (``run_s``). Added: the cluster's start-up beyond the
+design (``startup_s``, where the design does not hide it) and the client's storing of each result
+(``store_s`` per run, serial, overlapped with the runs but bounding them from below). It assumes
+one core per worker, no contention for memory or the network, and per-run costs that do not
+change with the cluster's size; it says what the campaign's structure allows, not what a
+machine gives.
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Simulated:
+    workers: int
+    wall_s: float
+    bound: str  # what limits it: "runs" (all of them over the workers), "design" (a loop's runs after its design) or "store"
+
+
+def simulate(run_s: list[tuple[int, float]], design_s: list[float], workers: int, startup_s: float = 0.0,
+             store_s: float = 0.0) -> Simulated:
+    """Wall time (s) of the campaign on ``workers``. ``run_s``: (loop index, wall s) per run in
+    submission order, loop 0 the open loop (ready at once); ``design_s``: the design time (s) of
+    loops 1.. (loop k ready at sum(design_s[:k]))."""
+    if workers < 1:
+        raise ValueError(f"workers {workers!r}: expected at least 1")
+    ready_at = [0.0]
+    for d in design_s:
+        ready_at.append(ready_at[-1] + d)
+    start = max(startup_s, 0.0)
+    order = sorted(range(len(run_s)), key=lambda i: (ready_at[run_s[i][0]], i))  # ready first, then submitted first
+    free = [start] * workers
+    heapq.heapify(free)
+    end = start
+    for i in order:
+        loop, cost = run_s[i]
+        t = max(heapq.heappop(free), ready_at[loop])
+        heapq.heappush(free, t + cost)
+        end = max(end, t + cost)
+    storing = start + store_s * len(run_s)
+    # What bounds it: from loop k's design on, the runs of loops k.. remain (k = 0: all of them).
+    later = [[c for j, c in run_s if j >= k] for k in range(len(ready_at))]
+    lower = [max(start, ready_at[k]) + max(sum(c) / workers, max(c)) if c else 0.0 for k, c in enumerate(later)]
+    bound = "store" if storing >= end else ("design" if int(np.argmax(lower)) > 0 else "runs")
+    return Simulated(workers, max(end, storing), bound)
+
+
+def amdahl(serial_s: float, parallel_s: float, workers: int) -> float:
+    """Amdahl's wall time (s): the serial part plus the parallel part over ``workers``."""
+    return serial_s + parallel_s / workers
