@@ -155,17 +155,23 @@ class Submitter:
         self.args = (targets, signals, settings, prm, modal_frequencies)
         self.index: dict[str, int] = {}  # run key -> index in the batch
         self.started: float | None = None
+        self.loops = 0
 
     def __call__(self, name: str, controller) -> None:
         if self.overlap:
             targets, signals, settings, prm, mf = self.args
-            self.submit(loop_tasks(targets, signals, name, controller, settings, prm, mf))
+            todo = loop_tasks(targets, signals, name, controller, settings, prm, mf)
+            # Waiting runs go in the campaign's order (configuration, signal, loop), not the loops'
+            # order of submission: a worker's runs of one configuration stay together (its cached article).
+            loop = self.loops = self.loops + 1
+            self.submit(todo, [-((c * len(signals) + s) * 1000 + loop) for c in range(len(targets)) for s in range(len(signals))])
 
-    def submit(self, todo: list[dict]) -> None:
-        todo = [t for t in todo if t["spec"].key not in self.index and self.store.load(t["spec"].key) is None]
+    def submit(self, todo: list[dict], priorities: list[int] | None = None) -> None:
+        keep = [k for k, t in enumerate(todo) if t["spec"].key not in self.index and self.store.load(t["spec"].key) is None]
+        todo, priorities = [todo[k] for k in keep], None if priorities is None else [priorities[k] for k in keep]
         if todo and self.started is None:
             self.started = time.perf_counter()
-        for t, i in zip(todo, self.batch.add(todo, names=[t["spec"].key for t in todo])):
+        for t, i in zip(todo, self.batch.add(todo, names=[t["spec"].key for t in todo], priorities=priorities)):
             self.index[t["spec"].key] = i
 
 

@@ -130,25 +130,33 @@ class Batch:
         self.executor, self.fn = executor, fn
         self.payloads: list = []
         self.names: list[str] = []
+        self.priorities: list[int] = []
         self._futures: list = []
 
     def __len__(self) -> int:
         return len(self.payloads)
 
-    def add(self, payloads: Sequence, names: Sequence[str] | None = None) -> range:
-        """Submit ``payloads``; returns their indices."""
+    def add(self, payloads: Sequence, names: Sequence[str] | None = None, priorities: Sequence[int] | None = None) -> range:
+        """Submit ``payloads``; returns their indices. ``priorities``: a cluster runs the waiting
+        task of the highest first (default: in the order added)."""
         first = len(self.payloads)
         payloads = list(payloads)
         self.payloads += payloads
         self.names += [str(first + i) for i in range(len(payloads))] if names is None else list(names)
+        self.priorities += [0] * len(payloads) if priorities is None else list(priorities)
         client = self.executor.client
         if client is not None and payloads:
             # Payloads go to the workers as data, not inside the task graph (identification's records
             # are tens of MB: embedded, every one would travel with the graph), and to every worker,
             # so that a lost worker loses no payload and Dask can rerun its task elsewhere.
             data = client.scatter(payloads, broadcast=True)
-            kw = {"key": [f"{self.fn.__name__}-{n}" for n in names]} if names is not None else {}  # else Dask's unique keys
-            self._futures += client.map(self.fn, data, pure=False, **kw)
+            if priorities is None:
+                kw = {"key": [f"{self.fn.__name__}-{n}" for n in names]} if names is not None else {}  # else Dask's unique keys
+                self._futures += client.map(self.fn, data, pure=False, **kw)
+            else:
+                self._futures += [client.submit(self.fn, d, pure=False, priority=int(pr),
+                                                **({"key": f"{self.fn.__name__}-{n}"} if names is not None else {}))
+                                  for d, n, pr in zip(data, names or [None] * len(data), priorities)]
         return range(first, len(self.payloads))
 
     def __iter__(self) -> Iterator[tuple[int, object]]:
@@ -174,7 +182,7 @@ class Batch:
                 if retries[i] >= MAX_RESUBMITS:
                     raise
                 retries[i] += 1
-                again = client.submit(self.fn, self.payloads[i], pure=False,
+                again = client.submit(self.fn, self.payloads[i], pure=False, priority=self.priorities[i],
                                       key=f"{self.fn.__name__}-{self.names[i]}-retry{retries[i]}-{uuid.uuid4().hex[:8]}")
                 index[again.key] = i
                 pending.add(again)
