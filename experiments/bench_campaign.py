@@ -1,7 +1,7 @@
 """Benchmark: the campaign on one worker against several, side by side, and Monte Carlo throughput.
 
     ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers 1,N,...]
-                            [--samples N] [--simulate 4,8,16]
+                            [--samples N] [--simulate 4,8,16] [--simulate-from DIR]
 
 Runs the same campaign (the configurations given, all three signals, open loop and the
 controllers) into fresh temporary folders with each ``--workers`` count (1: in this process;
@@ -10,7 +10,9 @@ Monte Carlo of ``--samples`` draws on the largest count, and prints wall times, 
 and the speed-up over one worker. The campaigns must give identical tables; the benchmark says so
 or fails. The wall times include controller design and, for a cluster, starting its workers; the
 runs' own time is shown apart. ``--simulate``: what clusters of those sizes would take, simulated
-from the one-worker run's measured costs (``rig.campaign.scaling``; not a measurement).
+from the one-worker run's measured costs (``rig.campaign.scaling``; not a measurement);
+``--simulate-from DIR`` simulates them from a campaign folder's stored runs instead, running nothing
+but the designs (timed).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from pathlib import Path
 from rig.campaign import executor, runs
 from rig.campaign.driver import CampaignSpec, LoopRequest, run_campaign
 from rig.campaign.montecarlo import MonteCarloSpec, run_montecarlo
-from rig.campaign.scaling import simulate
+from rig.campaign.scaling import folder_costs, simulate
 from rig.experiments.common import config_list, loop_list, positive_int
 from rig.report.campaign import norm_rows
 
@@ -42,6 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="worker counts to run, e.g. 1,2 (default 1 and the cores; one number N means 1,N)")
     p.add_argument("--samples", type=int, default=4, help="Monte Carlo draws (default 4; 0 skips it)")
     p.add_argument("--simulate", type=worker_counts, default=[], help="cluster sizes to simulate from the measured costs, e.g. 4,8,16")
+    p.add_argument("--simulate-from", type=Path, default=None,
+                   help="simulate --simulate's sizes from a campaign folder's stored runs (its designs timed again here) instead of running")
     return p
 
 
@@ -61,6 +65,19 @@ def _timed(fn, spec):
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.simulate_from is not None:
+        try:
+            run_s, design, names = folder_costs(args.simulate_from)
+        except ValueError as exc:
+            print(f"ironbird bench-campaign: {exc}", file=sys.stderr)
+            return 2
+        one = simulate(run_s, design, 1).wall_s
+        print(f"SIMULATED, not measured (rig.campaign.scaling): {len(run_s)} stored runs of {args.simulate_from} "
+              f"({sum(c for _, c in run_s):.1f} s, longest {max(c for _, c in run_s):.1f} s), designs timed here "
+              f"({', '.join(f'{n} {d:.1f} s' for n, d in zip(names[1:], design))}), cluster start 1.5 s, 50 ms to store a run:")
+        _simulated_table([(w, simulate(run_s, design, w, startup_s=1.5, store_s=0.05)) for w in args.simulate or [1, 2]], one,
+                         "simulated 1 worker")
+        return 0
     loops = LoopRequest(args.controllers)
     counts = args.workers if 1 in args.workers else [1] + args.workers  # the speed-up's reference
     with tempfile.TemporaryDirectory(prefix="ironbird-bench-") as tmp:
@@ -109,11 +126,14 @@ def _print_simulated(results, sizes) -> None:
     store = r1.counts["store_s"] / max(1, r1.counts["ran"])
     print(f"\nSIMULATED, not measured (rig.campaign.scaling): the 1-worker run's costs ({sum(c for _, c in run_s):.1f} s of runs, "
           f"{sum(design):.1f} s of design, {store * 1000:.0f} ms to store a run) on W workers, cluster start {start:.1f} s:")
-    print("| workers | wall (s) | speed-up over 1 worker measured | limited by |")
+    _simulated_table([(w, simulate(run_s, design, w, startup_s=start, store_s=store)) for w in sizes], wall1, "1 worker measured")
+
+
+def _simulated_table(rows, reference_s: float, reference: str) -> None:
+    print(f"| workers | wall (s) | speed-up over {reference} | limited by |")
     print("|---|---|---|---|")
-    for w in sizes:
-        sim = simulate(run_s, design, w, startup_s=start, store_s=store)
-        print(f"| {w} | {sim.wall_s:.1f} | {wall1 / sim.wall_s:.2f}x | {sim.bound} |")
+    for w, sim in rows:
+        print(f"| {w} | {sim.wall_s:.1f} | {reference_s / sim.wall_s:.2f}x | {sim.bound} |")
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -57,3 +57,29 @@ def simulate(run_s: list[tuple[int, float]], design_s: list[float], workers: int
 def amdahl(serial_s: float, parallel_s: float, workers: int) -> float:
     """Amdahl's wall time (s): the serial part plus the parallel part over ``workers``."""
     return serial_s + parallel_s / workers
+
+
+def folder_costs(folder) -> tuple[list[tuple[int, float]], list[float], list[str]]:
+    """(run_s, design_s, loop names) of a campaign folder: each stored run's wall time (s, as it
+    ran there) and the suite's designs of its loops, designed again here and timed (s)."""
+    import json
+    from pathlib import Path
+
+    from rig.campaign import runs
+    from rig.campaign.driver import LoopRequest, prepare_loops
+    from rig.controllers import suite
+
+    path = Path(folder) / "campaign.json"
+    try:
+        manifest = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"--simulate-from {folder}: no readable campaign.json ({exc})") from None
+    stored = set(manifest["loops"])  # a sorted mapping: the loops' order is the campaign's (open loop, files, the suite's)
+    designed = [n for n in suite.NAMES if n in stored]
+    names = [runs.OPEN_LOOP] + sorted(stored - set(designed) - {runs.OPEN_LOOP}) + designed
+    loops = prepare_loops(LoopRequest(designed, manifest["model_source"]), progress=False)
+    summaries = [json.loads(p.read_text()) for p in sorted((Path(folder) / "runs").glob("*.json"))]
+    if not summaries:
+        raise ValueError(f"--simulate-from {folder}: no stored runs under runs/")
+    run_s = [(names.index(s["spec"]["loop"]), float(s["wall_s"])) for s in summaries]
+    return run_s, [loops.design_s.get(n, 0.0) for n in names[1:]], names

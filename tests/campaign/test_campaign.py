@@ -316,6 +316,14 @@ def test_an_unreachable_scheduler_fails_within_seconds(tmp_path, capsys):
     assert "expected a Dask scheduler address" in capsys.readouterr().err
 
 
+def test_a_campaign_folder_simulates_larger_clusters(serial, tmp_path, capsys):
+    assert cli.main(["bench-campaign", "--simulate-from", str(serial), "--simulate", "1,2"]) == 0
+    out = capsys.readouterr().out
+    assert "SIMULATED, not measured" in out and "2 stored runs" in out and "| 2 |" in out and "LQGF" in out
+    assert cli.main(["bench-campaign", "--simulate-from", str(tmp_path)]) == 2
+    assert "no readable campaign.json" in capsys.readouterr().err
+
+
 def test_a_folder_of_another_specification_is_refused(serial, capsys):
     before = sorted(p.name for p in (serial / "runs").iterdir())
     ctrl = (serial / "controllers" / "LQGF.npz").read_bytes()
