@@ -28,6 +28,19 @@ arguments reuses the completed runs (kill it any time); a folder of another spec
 refused. ``--quick``: the nominal configuration only, 8 s runs (the README's first command).
 Exit status: 0 when every run completed (``ok`` or ``aborted`` by the interlock), 1 when a run
 failed or a design could not be made, 2 for input refused before any work.
+
+    ironbird campaign --wind-tunnel [--out DIR] [--configs all|N,M,...] [--modes all|truth,emulated]
+                      [--controllers all|none,FS-LQG,...|FILE.npz] [--decay S] [--seed K] [--max-runs N]
+                      [--workers N | --scheduler ADDRESS] [--parameters FILE] [--configurations FILE]
+
+The flutter campaign instead (``rig.campaign.flutter_campaign``): per configuration, tunnel mode
+and loop (the open loop ``none`` and every suppression law, ``rig.aero.suppression.NAMES``), the
+flutter speed from wind-tunnel runs at speeds bracketing the growth rate's zero around the model's
+prediction (at most --max-runs runs, default 4), as content-addressed, resumable runs on the same
+executor. Writes DIR/flutter_campaign.csv (config,mode,controller,flutter_speed_m_s,
+flutter_frequency_hz,method), DIR/wind_tunnel.csv (every run), DIR/flutter_campaign.md (the
+tables: configurations x loops per mode, gains in % over the open loop, emulated against truth),
+DIR/runs/<key>.h5, .json. Exit status as above.
 """
 
 from __future__ import annotations
@@ -58,6 +71,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if "--wind-tunnel" in argv:
+        return wind_tunnel([a for a in argv if a != "--wind-tunnel"])
     args = build_parser().parse_args(argv)
     prog = "ironbird campaign"
     configs = args.configs if args.configs is not None else ([0] if args.quick else config_list("all"))
@@ -86,6 +102,53 @@ def main(argv: list[str] | None = None) -> int:
     for s in bad:
         print(f"{prog}: run {s['key']} failed: {s['status']}", file=sys.stderr)
     return 1 if (bad or result.loops.failed) else 0
+
+
+def wind_tunnel(argv: list[str]) -> int:
+    from rig.aero.wind_tunnel import DECAY_S, MODES
+    from rig.campaign import flutter_campaign as fc
+    from rig.report.flutter_campaign import run_and_report
+
+    prog = "ironbird campaign --wind-tunnel"
+
+    def typed(f):
+        def parse(text):
+            try:
+                return f(text)
+            except ValueError as exc:
+                raise argparse.ArgumentTypeError(str(exc)) from None
+        return parse
+
+    p = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=Path, default=Path("results/flutter_campaign"), help="results folder (default results/flutter_campaign)")
+    p.add_argument("--configs", type=config_list, default=config_list("all"), help="'all' (default) or a comma list of 0-6")
+    p.add_argument("--modes", type=typed(fc.mode_list), default=None, help="'all' (default) or a comma list of truth, emulated")
+    p.add_argument("--controllers", type=typed(fc.controller_list), default=None,
+                   help="'all' (default: none and every suppression law) or a comma list of none, suppression names, .npz files")
+    p.add_argument("--decay", type=float, default=DECAY_S, help=f"free decay per run (s, default {DECAY_S:g})")
+    p.add_argument("--seed", type=int, default=1, help="seed of the runs' noise (default 1, as ironbird wind-tunnel)")
+    p.add_argument("--max-runs", type=int, default=fc.MAX_RUNS, help=f"runs per series at most (default {fc.MAX_RUNS})")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores; 1: in this process)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port) instead of local workers")
+    p.add_argument("--parameters", type=Path, default=None)
+    p.add_argument("--configurations", type=Path, default=None)
+    args = p.parse_args(argv)
+    spec = fc.FlutterCampaignSpec(out=args.out, configs=args.configs, modes=args.modes or list(MODES), controllers=args.controllers,
+                                  decay_s=args.decay, seed=args.seed, max_runs=args.max_runs, workers=args.workers,
+                                  scheduler=args.scheduler, parameters=args.parameters, configurations=args.configurations)
+    try:
+        result, table = run_and_report(spec, progress=lambda text: print(text, flush=True))
+    except (fc.FlutterCampaignError, Refused, runs.SpecMismatch) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"\n{prog}: interrupted; completed runs are kept, rerun the same command to finish", file=sys.stderr)
+        return 130
+    c = result.counts
+    print(table)
+    print(f"{prog}: {len(result.rows)} series, {c['ran']} runs ran, {c['reused']} reused, {c['failed']} failed, "
+          f"{c['wall_s']:.1f} s wall, {c['cpu_s']:.0f} CPU s in the runs; wrote {', '.join(f.name for f in result.files)} to {args.out}")
+    return 1 if c["failed"] else 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,169 @@
+"""The flutter campaign's search for one series' flutter speed (``rig.campaign.flutter_campaign``):
+which speeds to run next from the points run so far, and the result they give.
+
+A point is a run's summary: ``point.speed_m_s`` (m/s), ``status`` (``wind_tunnel``'s: decaying,
+growing, stopped by the interlock..., not identified), ``growth_rate_1_s`` (1/s, nan when none was
+fitted), ``frequency_hz``, ``run_status`` (the rig's). Pure functions of the points: a campaign
+rerun with the same stored points walks the same speeds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rig.aero import wind_tunnel as wt
+
+OPEN_LOOP = "none"
+CROSSING = "tunnel: growth-rate zero crossing"
+FIRST_PAIR = (0.97, 1.03)  # x the prediction
+STABLE_START = 1.2  # x V_f: the first speed when the model's loop is stable up to the maximum
+MIN_STEP, MAX_STEP = 1.03, 1.15  # an extension's ratio to the last speed
+OVERSHOOT = 1.02  # an extension aims this far past the secant's zero, to bracket it
+TIGHT = 1.07  # a bracket this narrow (ratio) is final; wider ones are narrowed
+MAX_RUNS = 4
+MAX_FACTOR = 2.0  # the search's maximum, x V_f
+MIN_FACTOR = 0.5  # and its minimum
+SPEED_DECIMALS = 3  # speeds run to the mm/s: the keys do not depend on the last bits of a prediction
+
+
+def _side(p: dict) -> int:
+    """-1 below flutter (decaying), +1 above (growing or stopped by the interlock), 0 unknown."""
+    s = p["status"]
+    return -1 if s == "decaying" else 1 if (s == "growing" or s.startswith("stopped by the interlock")) else 0
+
+
+def _secant_zero(a: dict, b: dict) -> float | None:
+    ga, gb = a["growth_rate_1_s"], b["growth_rate_1_s"]
+    if not (math.isfinite(ga) and math.isfinite(gb)) or gb <= ga:
+        return None
+    va, vb = a["point"]["speed_m_s"], b["point"]["speed_m_s"]
+    return va + (vb - va) * (-ga) / (gb - ga)
+
+
+def stop_reason(p: dict) -> str:
+    """Why the interlock stopped a point's run, in short, and its growth rate if fitted before the stop."""
+    why = p.get("run_status", "").removeprefix("aborted: ").split(" (t = ")[0] or "no reason recorded"
+    g = p["growth_rate_1_s"]
+    return why + (f", growth {g:+.3g} 1/s fitted before the stop" if math.isfinite(g) else ", no growth fitted")
+
+
+def speed_of(p: dict) -> float:
+    return p["point"]["speed_m_s"]
+
+
+def _bracket(known: list[dict]) -> tuple[dict, dict] | None:
+    for a, b in zip(known, known[1:]):
+        if _side(a) < 0 < _side(b):
+            return a, b
+    return None
+
+
+@dataclass
+class Series:
+    """One (config, mode, controller)'s search: its prediction and the points run so far."""
+
+    config: int
+    mode: str
+    controller: str
+    v_f: float  # the open loop's p-method flutter speed (m/s)
+    prediction: float | None  # m/s; None: see ``predicted_stable``
+    predicted_stable: bool  # the model's loop is stable up to the maximum
+    max_runs: int = MAX_RUNS
+    max_factor: float = MAX_FACTOR
+    points: list[dict] = field(default_factory=list)  # point summaries
+    failed: str | None = None
+
+    @property
+    def v_max(self) -> float:
+        return self.max_factor * self.v_f
+
+    @property
+    def v_min(self) -> float:
+        return MIN_FACTOR * self.v_f
+
+    def known(self) -> list[dict]:
+        return sorted((p for p in self.points if _side(p) != 0), key=speed_of)
+
+    def next_speeds(self) -> list[float]:
+        """The speeds (m/s) to run next; [] when the search is over."""
+        if self.failed is not None:
+            return []
+        if not self.points:
+            if self.prediction is not None:
+                first = [f * self.prediction for f in FIRST_PAIR]
+            elif self.predicted_stable:
+                first = [STABLE_START * self.v_f, self.v_max]
+            else:
+                first = [f * self.v_f for f in FIRST_PAIR]
+            return [round(v, SPEED_DECIMALS) for v in first]
+        if len(self.points) >= self.max_runs:
+            return []
+        v = self._next()
+        done = {speed_of(p) for p in self.points}
+        return [] if v is None or round(v, SPEED_DECIMALS) in done else [round(v, SPEED_DECIMALS)]
+
+    def _next(self) -> float | None:
+        known = self.known()
+        if not known:
+            return None
+        br = _bracket(known)
+        if br is not None:
+            a, b = br
+            va, vb = speed_of(a), speed_of(b)
+            if vb / va <= TIGHT:
+                return None
+            x = _secant_zero(a, b) or (va + vb) / 2
+            return float(np.clip(x, va + 0.15 * (vb - va), vb - 0.15 * (vb - va)))
+        if all(_side(p) < 0 for p in known):
+            top = known[-1]
+            vt = speed_of(top)
+            if vt >= self.v_max * (1 - 1e-9):
+                return None
+            x = _secant_zero(known[-2], top) if len(known) >= 2 else None
+            x = MAX_STEP * vt if x is None else float(np.clip(OVERSHOOT * x, MIN_STEP * vt, MAX_STEP * vt))
+            return min(x, self.v_max)
+        if all(_side(p) > 0 for p in known):
+            low = known[0]
+            vl = speed_of(low)
+            if vl <= self.v_min * (1 + 1e-9):
+                return None
+            x = _secant_zero(low, known[1]) if len(known) >= 2 else None
+            x = vl / MAX_STEP if x is None else float(np.clip(x / OVERSHOOT, vl / MAX_STEP, vl / MIN_STEP))
+            return max(x, self.v_min)
+        return None  # stable above an unstable speed and no decaying -> unstable step: nothing to narrow
+
+    def bracket(self) -> tuple[float, float] | None:
+        """(the highest decaying speed, the next speed above it, m/s) when the search bracketed one."""
+        br = _bracket(self.known())
+        return None if br is None else (speed_of(br[0]), speed_of(br[1]))
+
+    def result(self) -> tuple:
+        """A ``HEADER`` row: (config, mode, controller, flutter speed m/s, frequency Hz, method)."""
+        head = (self.config, self.mode, self.controller)
+        if self.failed is not None:
+            return (*head, "", "", f"failed: {self.failed}")
+        known = self.known()
+        br = _bracket(known)
+        if br is not None:
+            a, b = br
+            va, vb = speed_of(a), speed_of(b)
+            v = wt.tunnel_crossing([va, vb], [a["growth_rate_1_s"], b["growth_rate_1_s"]], [a["status"], b["status"]])
+            fa, fb = a["frequency_hz"], b["frequency_hz"]
+            if v is None or (v == vb and not (math.isfinite(b["growth_rate_1_s"]) and b["growth_rate_1_s"] > 0)):
+                return (*head, vb, "", f"bracket top ({vb:.4g} m/s stopped by the interlock: {stop_reason(b)}; "
+                                       f"{va:.4g} m/s decaying)")
+            w = (v - va) / (vb - va)
+            return (*head, v, fa + w * (fb - fa) if math.isfinite(fb) else fa, CROSSING)
+        if known and all(_side(p) < 0 for p in known):
+            vt = speed_of(known[-1])
+            why = "the search's maximum" if vt >= self.v_max * (1 - 1e-9) else f"{len(self.points)} runs"
+            return (*head, vt, "", f"lower bound (stable up to {vt:.4g} m/s, {why})")
+        if known and all(_side(p) > 0 for p in known):
+            vl = speed_of(known[0])
+            return (*head, vl, "", f"upper bound (unstable at {vl:.4g} m/s, the lowest speed run)")
+        if not known:
+            return (*head, "", "", "not identified (no run's decay could be fitted)")
+        return (*head, "", "", "no bracket (a stable speed above an unstable one)")

@@ -1,0 +1,163 @@
+"""The flutter campaign (``ironbird campaign --wind-tunnel``): the bracket search, the CSV,
+content addressing (a rerun reuses every run), bad input refused before any work."""
+
+import csv
+import math
+from pathlib import Path
+
+import pytest
+
+from rig import cli
+from rig.aero import wind_tunnel as wt
+from rig.campaign import flutter_campaign as fc
+
+
+def read_csv(path: Path) -> list[dict]:
+    with path.open() as fh:
+        return list(csv.DictReader(fh))
+
+
+def point(speed, status, growth, frequency=0.7):
+    return {"point": {"speed_m_s": speed}, "status": status, "growth_rate_1_s": growth, "frequency_hz": frequency}
+
+
+def series(**kw):
+    return fc.Series(0, "truth", "none", 30.0, kw.pop("prediction", 30.0), kw.pop("predicted_stable", False), **kw)
+
+
+# ---------------------------------------------------------------- the search (no simulation)
+
+def test_first_pair_straddles_the_prediction_or_spans_a_stable_loop():
+    assert series(prediction=40.0).next_speeds() == [38.8, 41.2]
+    assert series(prediction=None, predicted_stable=True).next_speeds() == [36.0, 60.0]  # 1.2 V_f and 2 V_f
+    assert series(prediction=None).next_speeds() == [29.1, 30.9]  # no model prediction: around V_f
+
+
+def test_both_below_extends_toward_the_secant_zero_within_3_to_15_percent():
+    s = series()
+    s.points = [point(29.1, "decaying", -0.04), point(30.9, "decaying", -0.02)]
+    (v,) = s.next_speeds()
+    assert v == pytest.approx(round(1.02 * 32.7, 3))  # secant zero 32.7 m/s, aimed 2 % past it
+    s.points = [point(29.1, "decaying", -0.04), point(30.9, "decaying", -0.039)]
+    assert s.next_speeds() == [round(1.15 * 30.9, 3)]  # a far zero: the 15 % step
+    s.points = [point(29.1, "growing", 0.02), point(30.9, "stopped by the interlock", math.nan)]
+    assert s.next_speeds() == [round(29.1 / 1.15, 3)]  # above at both: down by 15 %
+
+
+def test_a_wide_bracket_is_narrowed_a_tight_one_ends_the_search():
+    s = series(prediction=None, predicted_stable=True)
+    s.points = [point(36.0, "decaying", -0.03), point(60.0, "growing", 0.09)]
+    (v,) = s.next_speeds()
+    assert v == pytest.approx(42.0)  # the secant's zero of the pair
+    s.points.append(point(v, "growing", 0.001))
+    assert s.next_speeds() == [41.1]  # 42 / 36 > 1.07: the secant's zero (41.8), kept 15 % of the bracket inside it
+    s.points.append(point(41.1, "decaying", -0.004))
+    assert s.next_speeds() == []  # 42 / 41.1 < 1.07 (and the fourth run)
+    assert s.result()[3] == pytest.approx(41.1 + 0.9 * 0.8) and s.result()[5] == fc.CROSSING
+
+
+def test_result_interpolates_the_growth_rate_zero_as_the_tunnel_does():
+    s = series()
+    s.points = [point(30.9, "growing", 0.02, 0.70), point(29.1, "decaying", -0.02, 0.68)]
+    row = s.result()
+    assert row[3] == pytest.approx(wt.tunnel_crossing([29.1, 30.9], [-0.02, 0.02], ["decaying", "growing"]))
+    assert row[3] == pytest.approx(30.0) and row[4] == pytest.approx(0.69) and row[5] == fc.CROSSING
+    s.points = [point(29.1, "decaying", -0.02), point(30.9, "stopped by the interlock", math.nan)]
+    assert s.result()[3] == 30.9 and s.result()[5].startswith("bracket top")
+
+
+def test_no_instability_up_to_the_maximum_is_a_lower_bound():
+    s = series(prediction=None, predicted_stable=True)
+    s.points = [point(36.0, "decaying", -0.05), point(60.0, "decaying", -0.01)]
+    assert s.next_speeds() == []
+    row = s.result()
+    assert row[3] == 60.0 and row[4] == "" and row[5].startswith("lower bound (stable up to 60 m/s, the search's maximum")
+    s = series(max_runs=2)
+    s.points = [point(29.1, "decaying", -0.04), point(30.9, "decaying", -0.02)]
+    assert s.next_speeds() == [] and s.result()[5] == "lower bound (stable up to 30.9 m/s, 2 runs)"
+
+
+# ---------------------------------------------------------------- one series on the rig
+
+QUICK = ["campaign", "--wind-tunnel", "--configs", "0", "--modes", "truth", "--controllers", "none", "--decay", "12",
+         "--max-runs", "2", "--workers", "1"]
+
+
+def test_quick_campaign_csv_reuse_and_refusals(tmp_path, capsys):
+    out = tmp_path / "fc"
+    assert cli.main(QUICK + ["--out", str(out)]) == 0
+    rows = read_csv(out / "flutter_campaign.csv")
+    assert list(rows[0]) == list(fc.HEADER)
+    (row,) = rows
+    assert (row["config"], row["mode"], row["controller"], row["method"]) == ("0", "truth", "none", fc.CROSSING)
+    runs_ = read_csv(out / "wind_tunnel.csv")
+    assert [r["status"] for r in runs_] == ["decaying", "growing"]
+    lo, hi = (float(r["speed_m_s"]) for r in runs_)
+    v, f = float(row["flutter_speed_m_s"]), float(row["flutter_frequency_hz"])
+    assert lo < v < hi and 0.6 < f < 0.8
+    p = next((out / "predictions").glob("cfg0_*.json")).read_text()
+    v_f = float(p.split('"v_f": ')[1].split(",")[0])
+    assert abs(v / v_f - 1) < 0.02  # the tunnel's crossing against the p-method (README: 0.06 % with 20 s decays)
+    assert sorted(q.suffix for q in (out / "runs").iterdir()) == [".h5", ".h5", ".json", ".json"]
+    assert "| 0 | " in (out / "flutter_campaign.md").read_text()
+
+    before = (out / "flutter_campaign.csv").read_text()
+    capsys.readouterr()
+    assert cli.main(QUICK + ["--out", str(out)]) == 0  # the same specification: every run reused
+    assert "0 runs ran, 2 reused" in capsys.readouterr().out
+    assert (out / "flutter_campaign.csv").read_text() == before
+
+    assert cli.main(QUICK[:-6] + ["--decay", "11", "--out", str(out)]) == 2  # another run length: another folder
+    assert "another specification" in capsys.readouterr().err
+    for bad, says in ((["--controllers", "FS-nope"], "FS-nope"), (["--decay", "-1"], "-1"), (["--max-runs", "1"], "--max-runs 1"),
+                      (["--scheduler", "nowhere"], "nowhere")):
+        fresh = tmp_path / f"bad{len(says)}"
+        assert cli.main(["campaign", "--wind-tunnel", "--out", str(fresh)] + bad) == 2
+        assert says in capsys.readouterr().err and not fresh.exists()
+    for bad in (["--configs", "9"], ["--modes", "air"]):
+        with pytest.raises(SystemExit) as exc:
+            cli.main(["campaign", "--wind-tunnel", "--out", str(tmp_path / "argp")] + bad)
+        assert exc.value.code == 2
+    assert not (tmp_path / "argp").exists()
+
+
+# ---------------------------------------------------------------- the whole campaign (slow)
+
+@pytest.fixture(scope="module")
+def full_campaign(tmp_path_factory):
+    """All configurations x both modes x every loop on 2 workers (README: the table and its time)."""
+    out = tmp_path_factory.mktemp("flutter_campaign")
+    assert cli.main(["campaign", "--wind-tunnel", "--workers", "2", "--out", str(out)]) == 0
+    return out, read_csv(out / "flutter_campaign.csv")
+
+
+@pytest.mark.slow
+def test_full_flutter_campaign_every_series_found_and_the_open_loop_on_the_p_method(full_campaign):
+    import json
+
+    out, rows = full_campaign
+    assert len(rows) == 7 * 2 * len(fc.default_controllers())
+    unfound = [r for r in rows if r["method"].startswith(("failed", "not identified", "no bracket", "upper bound"))]
+    assert not unfound, unfound
+    v_f = {p["config"]: p["v_f"] for p in (json.loads(q.read_text()) for q in (out / "predictions").glob("*.json"))}
+    for r in rows:
+        if r["controller"] == "none" and r["mode"] == "truth":
+            assert r["method"] == fc.CROSSING
+            assert abs(float(r["flutter_speed_m_s"]) / v_f[int(r["config"])] - 1) < 0.01, r  # README: within 0.1 %
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 17's targets, unmet (README, the flutter campaign): FS-LQG in the dry wind tunnel "
+                   "gains +0.4, +2.3, -0.9 % in configurations 0, 2, 6; FS-LQG-nominal +0.1 % in configuration 3 (truth); "
+                   "the emulated open loop +3.17 % in configuration 0")
+def test_issue_targets_suppression_20_percent_and_emulation_3_percent(full_campaign):
+    _, rows = full_campaign
+    idx = {(r["config"], r["mode"], r["controller"]): r for r in rows}
+    short = []
+    for (c, mode, ctrl), r in idx.items():
+        ol = float(idx[(c, mode, "none")]["flutter_speed_m_s"])
+        if ctrl != "none" and float(r["flutter_speed_m_s"]) < 1.2 * ol and not r["method"].startswith("lower bound"):
+            short.append((c, mode, ctrl))  # a bracket top counts at its top: the gain is at most that
+        if ctrl == "none" and mode == "emulated" and abs(ol / float(idx[(c, "truth", "none")]["flutter_speed_m_s"]) - 1) > 0.03:
+            short.append((c, mode, ctrl))
+    assert not short, short
