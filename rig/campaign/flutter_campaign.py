@@ -52,7 +52,7 @@ import numpy as np
 
 from rig.aero import suppression, wind_tunnel as wt
 from rig.campaign import driver, executor, runs
-from rig.campaign.flutter_search import (CROSSING, FIRST_PAIR, MAX_FACTOR, MAX_RUNS, MAX_STEP,  # noqa: F401 - the campaign's names
+from rig.campaign.flutter_search import (CROSSING, FIRST_PAIR, JUST_ABOVE, MAX_FACTOR, MAX_RUNS, MAX_STEP,  # noqa: F401 - the campaign's names
     MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, Series, speed_of)
 from rig.io import atomic_path, atomic_write_text
 from rig.tables import write_csv
@@ -326,7 +326,8 @@ def manifest(spec: FlutterCampaignSpec, inputs: Inputs) -> dict:
     keyed by content."""
     return {"kind": "flutter campaign", "decay_s": float(spec.decay_s), "seed": int(spec.seed),
             "parameters_digest": inputs.parameters_digest, "files_digest": inputs.files_digest,
-            "search": {"first_pair": FIRST_PAIR, "stable_start": STABLE_START, "steps": [MIN_STEP, MAX_STEP], "tight": TIGHT},
+            "search": {"first_pair": FIRST_PAIR, "just_above": JUST_ABOVE, "stable_start": STABLE_START, "steps": [MIN_STEP, MAX_STEP],
+                       "tight": TIGHT},
             "format_version": FORMAT_VERSION}
 
 
