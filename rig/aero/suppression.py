@@ -343,6 +343,24 @@ def closed_loop_poles(em: emulation.EmulationModel, speed: float, density: float
     return _continuous(np.linalg.eigvals(loop.A))
 
 
+def noise_floor(em: emulation.EmulationModel, speed: float, density: float, controller) -> np.ndarray | None:
+    """The stinger encoders' stationary RMS (m, (4,)) in the rig's sampled loop (as
+    ``closed_loop_poles``) on the configuration's aeroelastic model at ``speed`` with
+    ``controller``, driven by the accelerometer noise the law reads (the thesis's covariance):
+    the floor a free decay sinks into with the law on. None when the loop is not stable."""
+    from rig.analysis.robustness import rig_loop
+
+    loop = rig_loop(_Plant(aeroelastic_ss(em, speed, density)), controller)
+    if np.max(np.abs(np.linalg.eigvals(loop.A))) >= 1:
+        return None
+    V = emulation.accelerometer_noise_in_s2()
+    X = sla.solve_discrete_lyapunov(loop.A, loop.Bv @ V @ loop.Bv.T)
+    m = em.tm.basis.m
+    Ce = np.zeros((len(STINGERS), loop.A.shape[0]))
+    Ce[:, :m] = em.Bh.T  # the encoders read each stinger's stroke: its attachment's motion along it
+    return np.sqrt(np.maximum(np.diag(Ce @ X @ Ce.T), 0.0))
+
+
 def _continuous(z: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):  # the held command's states sit at z = 0
         return np.log(z.astype(complex)) / DT

@@ -255,7 +255,18 @@ def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0):
                                                                   ONLINE_CONFIRM))
 
 
-def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: float, volts: np.ndarray, interlock=None, **options):
+def law_force_lookup(controller: str | None) -> str:
+    """The force lookup of a flutter test with ``controller`` (a suite name, a file, "none" or
+    None): ``deadzone-inverse`` with a control law, ``amplitude`` (the thesis's) without one.
+    A suppression law's commands near the flutter speed are tenths of a newton, buried in the
+    accelerometer noise: the amplitude curves' inverse scales them by the first grid segment's
+    slope into the deadzone (on the rig the coil force followed FS-LQG's command with a slope
+    of 0.47-0.66, README), so the law would run at about half its design gain."""
+    return "amplitude" if controller in (None, "none") else "deadzone-inverse"
+
+
+def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: float, volts: np.ndarray, interlock=None,
+                 force_lookup: str = "amplitude", **options):
     """(emulator, rig) of the dry wind tunnel at ``speed``: the ``Emulator`` (``options``: match,
     state, apply) told the gust excitation's force (through the rig's calibration curves), and
     the rig with the emulator as its physics hook (the simulation data, for the error
@@ -266,7 +277,7 @@ def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: f
     plain = experiment.Rig(article)
     emu = emulation.Emulator(em, float(speed), density, excitation_n=emulation.actuator_forces(plain.actuator_calibration, volts),
                              delay_substeps=plain.delay_substeps, substeps=plain.substeps, **options)
-    return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu), interlock=interlock)
+    return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu), interlock=interlock, force_lookup=force_lookup)
 
 
 def _partner_mode(sweep: pk.Sweep, watched: pk.Crossing) -> int | None:
@@ -292,13 +303,16 @@ def _fmt(x) -> str:
 
 def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", controller: str = "none", density: float | None = None,
                     mach: float | None = None, decay_s: float = DECAY_S, seed: int = 1, record=None,
-                    parameters=None, configurations=None, progress=None, match: str = "suspension") -> WindTunnelTest:
+                    parameters=None, configurations=None, progress=None, match: str = "suspension",
+                    force_lookup: str | None = None) -> WindTunnelTest:
     """The flutter test of configuration ``config`` at ``speeds`` (m/s, increasing); files under ``out``.
 
     ``record(article, run, path, name=..., overlay=...)``: writes a speed's Rerun recording (such as
     ``rig.report.live.record_run``); None writes none. ``mode``: ``truth`` (the box forces in the
     physics, ``tunnel``) or ``emulated`` (the dry wind tunnel: the four stingers driven by
-    ``emulation.Emulator`` from the accelerometers, its reduction matching the ``match`` modes)."""
+    ``emulation.Emulator`` from the accelerometers, its reduction matching the ``match`` modes).
+    ``force_lookup``: how the commands in N become volts (``rig.experiment.FORCE_LOOKUPS``);
+    default ``law_force_lookup(controller)``."""
     from rig import experiment
     from rig.experiment import signals
     from rig.experiment.h5 import write_run
@@ -322,6 +336,9 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     if match not in emulation.MATCH:
         raise WindTunnelInputError(f"--match {match!r}: expected one of {', '.join(emulation.MATCH)}")
     ctrl_name = controller if controller in suppression.NAMES else (getattr(fixed, "name", "none") if fixed is not None else "none")
+    lookup = law_force_lookup(controller) if force_lookup is None else force_lookup
+    if lookup not in experiment.FORCE_LOOKUPS:
+        raise WindTunnelInputError(f"force lookup {lookup!r}: expected one of {', '.join(experiment.FORCE_LOOKUPS)}")
 
     grid_speeds = np.linspace(aero["speed_min"], max(aero["speed_max"], speeds[-1] * 1.05), int(aero["speed_count"]))
     setup = ironbird.FlutterSetup(prm, aero, mach, density, grid_speeds, configurations)
@@ -360,10 +377,10 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         limits = flutter_interlock(burst_s, p_pre)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
-            rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits)
+            rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits, force_lookup=lookup)
         else:
             hook = None
-            emu, rig_ = emulated_rig(em, article, float(U), density, volts, interlock=limits, match=match)
+            emu, rig_ = emulated_rig(em, article, float(U), density, volts, interlock=limits, match=match, force_lookup=lookup)
             ctrl = emu if ctrl is None else suppression.Superposed(emu, ctrl)
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
         meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,

@@ -179,14 +179,16 @@ def amplifier_blend(bandwidth_hz: float, dt: float) -> float:
 
 @dataclass(frozen=True)
 class SampledLoop:
-    """x[k+1] = A x[k] + Bw w[k], y[k] = Cy x[k]: the rig's sampled loop with a force w (N, on the
-    aileron pair, held over each sample) added at the plant input, and y the accelerometers as
-    sampled (in/s^2, before the ADXL203 filter)."""
+    """x[k+1] = A x[k] + Bw w[k] + Bv v[k], y[k] = Cy x[k]: the rig's sampled loop with a force w
+    (N, on the aileron pair, held over each sample) added at the plant input, v the measurement
+    noise on the four accelerometers as the controller reads them (in/s^2, after the ADXL203
+    filter), and y the accelerometers as sampled (in/s^2, before the ADXL203 filter)."""
 
     A: np.ndarray
     Bw: np.ndarray
     Cy: np.ndarray
     dt: float
+    Bv: np.ndarray | None = None
 
 
 def rig_loop_A(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, **loop) -> np.ndarray:
@@ -257,7 +259,15 @@ def rig_loop(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S,
     Cy = np.zeros((ny, n))
     Cy[:, ix] = C
     Cy += D @ f_old
-    return SampledLoop(M, Bw, Cy, dt)
+    # The noise enters where the controller reads s[k] (not the filter's own state): through
+    # Bk, through c[k] = ... + Dk (s[k] + v) into the queue, and into the plant within the
+    # sample when the command acts before the next one (no whole sample of delay).
+    Bv = np.zeros((n, ny))
+    Bv[ik] = Bk
+    Bv[iq[1]] = Dk
+    if n_whole == 0:
+        Bv[ix] = (1 - g) * G_new @ Dk
+    return SampledLoop(M, Bw, Cy, dt, Bv)
 
 
 def rig_loop_stable(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, **loop) -> tuple[bool, float]:

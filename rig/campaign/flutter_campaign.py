@@ -60,7 +60,7 @@ from rig.tables import write_csv
 HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "flutter_frequency_hz", "method")
 POINT_HEADER = (*wt.WIND_TUNNEL_HEADER, "run_status", "run_key")
 PREDICTION_STEP = 0.05  # x V_f, the closed-loop prediction's speed grid
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the points record their force lookup (a law's commands through the deadzone inverse)
 
 
 class FlutterCampaignError(ValueError):
@@ -314,7 +314,8 @@ def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: 
     ctrl = inputs.controllers[series.controller]
     pt = {"kind": "wind-tunnel point", "config": series.config, "configuration": inputs.configurations[series.config],
           "mode": series.mode, "controller": series.controller, "controller_digest": ctrl["digest"], "speed_m_s": float(speed),
-          "decay_s": float(spec.decay_s), "seed": int(spec.seed), "parameters_digest": inputs.parameters_digest,
+          "decay_s": float(spec.decay_s), "seed": int(spec.seed), "force_lookup": wt.law_force_lookup(series.controller),
+          "parameters_digest": inputs.parameters_digest,
           "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION}
     name = f"cfg{series.config}_{series.mode}_{series.controller}_{speed:.4g}".replace(".", "p")
     return pt, f"{name}_{runs.digest(pt)[:16]}"

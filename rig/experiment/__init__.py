@@ -12,11 +12,11 @@ from rig.experiment.controller import (BUILTIN_CONTROLLERS, Controller, Discrete
                                        demo_velocity_feedback, load_controller, random_stable_controller)
 from rig.experiment.errors import RigInputError
 from rig.experiment.interlock import GrowingResponse, Interlock, InterlockTrip
-from rig.experiment.loop import ROLLOUT_CHUNK_S, TARE_S, Rig, run_experiment
+from rig.experiment.loop import FORCE_LOOKUPS, ROLLOUT_CHUNK_S, TARE_S, Rig, run_experiment
 from rig.experiment.record import POSE_RATE_HZ, Channel, Disturbance, Measurement, Run
 from rig.hardware.daq import CONTROL_AO, DISTURBANCE_AO
 
 __all__ = ["BUILTIN_CONTROLLERS", "CONTROL_AO", "Channel", "Controller", "DISTURBANCE_AO", "DiscreteController",
-           "Disturbance", "GrowingResponse", "Interlock", "InterlockTrip", "Measurement", "POSE_RATE_HZ", "ROLLOUT_CHUNK_S", "Rig",
+           "Disturbance", "FORCE_LOOKUPS", "GrowingResponse", "Interlock", "InterlockTrip", "Measurement", "POSE_RATE_HZ", "ROLLOUT_CHUNK_S", "Rig",
            "RigInputError", "Run", "TARE_S", "check_controller", "demo_velocity_feedback", "load_controller",
            "random_stable_controller", "run_experiment"]

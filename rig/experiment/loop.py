@@ -66,6 +66,10 @@ from rig.hardware.daq import CONTROL_AO, DISTURBANCE_AO
 from rig.model.article import ACCELEROMETERS, STINGERS, ArticleModel
 
 TARE_S = 0.5
+# How the loop turns a controller's force commands (N) into drive volts: "amplitude" inverts the
+# calibration's sine-amplitude curves (the thesis's lookup), "deadzone-inverse" lifts each
+# sample's command over the fitted deadzone (rig.hardware.actuators.DeadzoneInverse).
+FORCE_LOOKUPS = ("amplitude", "deadzone-inverse")
 ROLLOUT_CHUNK_S = 1.0  # open-loop physics rolled out this much at a time (memory, early abort)
 
 
@@ -90,11 +94,16 @@ class Rig:
 
     ``hardware_seed`` picks the individual actuator units (their spread from unit to unit);
     a run's ``seed`` drives everything random within the run (sensor noise, drift, white noise).
+    ``force_lookup``: how a controller's commands in N become volts (``FORCE_LOOKUPS``).
     """
 
     def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float = daq.COMPUTE_DELAY_S,
                  actuator_calibration=None, interlock: Interlock | None = None, tare_s: float = TARE_S,
-                 noise_cov_v2: np.ndarray | None = None, pose_rate_hz: float = POSE_RATE_HZ, physics_hook=None):
+                 noise_cov_v2: np.ndarray | None = None, pose_rate_hz: float = POSE_RATE_HZ, physics_hook=None,
+                 force_lookup: str = "amplitude"):
+        if force_lookup not in FORCE_LOOKUPS:
+            raise RigInputError(f"force lookup {force_lookup!r}: expected one of {', '.join(FORCE_LOOKUPS)}")
+        self.force_lookup = force_lookup
         if physics_hook is not None and not (callable(getattr(physics_hook, "reset", None))
                                              and callable(getattr(physics_hook, "apply", None))):
             raise RigInputError(f"physics hook {physics_hook!r}: needs reset(model, data) and apply(model, data, i) methods")
@@ -225,6 +234,7 @@ class Rig:
             "configuration": self.article.config.id, "configuration_name": self.article.config.name,
             "controller": getattr(controller, "name", "none") if controller is not None else "none",
             "controller_output_unit": getattr(controller, "output_unit", "") if controller is not None else "",
+            "force_lookup": self.force_lookup,
             "seed": seed, "hardware_seed": self.hardware_seed, "compute_delay_s": self.delay_s,
             "tare_s": self.n_tare / self.rate_hz, "requested_samples": n, "recorded_samples": rec.k,
             "physics_timestep_s": float(self.model.opt.timestep), "substeps": self.substeps,
@@ -261,12 +271,13 @@ class Rig:
         # The hardware models' per-sample forms (the same arithmetic on Python floats, without
         # numpy's per-call cost at 4-element sizes; tests hold them equal to the block forms).
         sensors, drive = bank.sampler(total), chain.stepper()
-        lookup = (self.actuator_calibration.pair_lookup(CONTROL_AO)
-                  if controller is not None and getattr(controller, "output_unit", "N") == "N" else None)
+        pair = (self.actuator_calibration.pair_lookup if self.force_lookup == "amplitude"
+                else self.actuator_calibration.deadzone_inverse)
+        lookup = pair(CONTROL_AO) if controller is not None and getattr(controller, "output_unit", "N") == "N" else None
         # A controller with ``outputs = "all"`` commands all four stingers: its gust commands
         # (through the gust pair's lookup when in N) add to the disturbance's volts.
         all_ao = controller is not None and drives_all_stingers(controller)
-        gust_lookup = self.actuator_calibration.pair_lookup(DISTURBANCE_AO) if all_ao and lookup is not None else None
+        gust_lookup = pair(DISTURBANCE_AO) if all_ao and lookup is not None else None
         zero = [0.0] * 4
         ring = [zero] * (dly + 1)  # outputs waiting for their tick
         dist = None if volts is None else volts.tolist()

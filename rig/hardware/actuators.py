@@ -298,6 +298,37 @@ class ActuatorCalibration:
         """``force_to_volts`` for two actuators (the loop's aileron pair), sample by sample."""
         return PairLookup(self, columns)
 
+    def deadzone_model(self, j: int) -> tuple[float, float]:
+        """(deadzone V, gain N/V) of actuator ``j`` fitted to its amplitude curve: the sine's
+        fundamental through a deadzone d and a gain k, F(A) = k A N(A, d) (``deadzone_describing_gain``),
+        least squares over the grid points below the current clamp's knee (d by a grid, then
+        bounded search; k in closed form for each d)."""
+        A, F = self.volts[1:], self.forces_n[j, 1:]
+        # The clamp bends the curve over; keep the points the straight part of the law still explains.
+        keep = np.ones(len(A), dtype=bool)
+        slope = np.diff(np.concatenate([[0.0], F])) / np.diff(np.concatenate([[0.0], A]))
+        knee = np.flatnonzero(slope < 0.5 * slope.max())
+        if len(knee) and knee[-1] >= np.argmax(slope):
+            keep[knee[knee >= np.argmax(slope)][0]:] = False
+        A, F = A[keep], F[keep]
+        from scipy.optimize import minimize_scalar
+
+        def fit(d: float) -> tuple[float, float]:
+            x = A * deadzone_describing_gain(A, d)
+            k = float(x @ F / (x @ x)) if x @ x > 0 else 0.0
+            return float(np.sum((F - k * x) ** 2)), k
+
+        grid = np.linspace(0.0, 0.95 * A[-1], 96)
+        i = int(np.argmin([fit(d)[0] for d in grid]))
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+        d = float(minimize_scalar(lambda d: fit(d)[0], bounds=(lo, hi), method="bounded", options={"xatol": 1e-7}).x)
+        return d, fit(d)[1]
+
+    def deadzone_inverse(self, columns: tuple[int, int]) -> "DeadzoneInverse":
+        """The instantaneous deadzone inverse for two actuators (``DeadzoneInverse``), from
+        the deadzone and gain ``deadzone_model`` fits to their curves."""
+        return DeadzoneInverse([self.deadzone_model(j) for j in columns])
+
     # -- files --------------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {"format": self.FORMAT, "version": 1, "actuators": list(self.names), "volts": self.volts.tolist(),
@@ -344,4 +375,30 @@ class PairLookup:
             else:
                 v = fp[i - 1] + (fp[i] - fp[i - 1]) * (af - xp[i - 1]) / (xp[i] - xp[i - 1])
             out.append(min(max(math.copysign(v, f) if af > 0 else 0.0, -RANGE_V), RANGE_V))
+        return out[0], out[1]
+
+
+class DeadzoneInverse:
+    """Forces (2,) N -> volts (2,) through the classical deadzone inverse, sample by sample:
+    v = sign(f) (d + |f| / k), 0 V for no force, clipped to +/-10 V (Tao and Kokotovic, "Adaptive
+    control of plants with unknown dead-zones", IEEE TAC 39(1), 1994).
+
+    ``ActuatorCalibration.force_to_volts`` inverts the curves of sine amplitudes, which is exact
+    for a sine drive of known amplitude (the tests the curves come from) but not for a feedback
+    command: a small or broadband command is scaled by the first grid segment's slope and then
+    mostly lost in the deadzone. This inverse lifts every sample's command over the fitted
+    deadzone instead, so the force follows the command down to zero (up to the fit's error).
+    ``models``: (deadzone V, gain N/V) per actuator (``ActuatorCalibration.deadzone_model``)."""
+
+    def __init__(self, models):
+        self.models = [(float(d), float(k)) for d, k in models]
+        for d, k in self.models:
+            if not (math.isfinite(d) and d >= 0 and math.isfinite(k) and k > 0):
+                raise ValueError(f"deadzone inverse: deadzone {d!r} V must be >= 0 and gain {k!r} N/V > 0")
+
+    def __call__(self, u: np.ndarray) -> tuple[float, float]:
+        out = []
+        for (d, k), f in zip(self.models, (float(u[0]), float(u[1]))):
+            v = math.copysign(d + abs(f) / k, f) if f != 0 else 0.0
+            out.append(min(max(v, -RANGE_V), RANGE_V))
         return out[0], out[1]

@@ -40,6 +40,35 @@ def test_the_design_model_is_the_rig_loops_sampling(emulation_model):
         S.sampled_plant(em, U, rho, delay_s=S.DT)
 
 
+def test_measurement_noise_enters_the_loop_where_the_filtered_accelerometers_do(emulation_model):
+    """rig_loop's Bv against the loop's own dependence on the filter state: noise v on s[k] acts
+    as a change of a s_prev (a the ADXL203 filter's pole) everywhere but in the filter's state;
+    the encoders' noise floor is finite for a stable loop and None for a growing one."""
+    import math
+
+    from rig.analysis.robustness import rig_loop
+    from rig.hardware.accelerometers import BANDWIDTH_HZ
+
+    em, aero = emulation_model
+    rho = aero["density"]
+    U = 1.2 * _open_loop_flutter(em, rho)
+    ctrl = S.lqg(em, U, rho)
+    plant = S.aeroelastic_ss(em, U, rho)
+    loop = rig_loop(S._Plant(plant), ctrl)
+    nx = plant.A.shape[0]
+    isx = np.arange(nx, nx + 4)
+    rows = np.setdiff1d(np.arange(loop.A.shape[0]), isx)
+    a = math.exp(-2 * math.pi * BANDWIDTH_HZ * S.DT)
+    np.testing.assert_allclose(loop.Bv[rows], loop.A[np.ix_(rows, isx)] / a, rtol=1e-12, atol=1e-15)
+    assert np.all(loop.Bv[isx] == 0)
+    floor = S.noise_floor(em, U, rho, ctrl)
+    assert floor.shape == (4,) and np.all(np.isfinite(floor)) and np.all(floor > 0)
+    from rig.experiment import DiscreteController
+
+    off = DiscreteController(ctrl.A, ctrl.B, 0 * ctrl.C, 0 * ctrl.D, ctrl.dt, name="off", output_unit="N")
+    assert S.noise_floor(em, U, rho, off) is None  # above V_f the open loop grows
+
+
 def test_fs_lqg_stabilises_the_model_above_its_flutter_speed(emulation_model):
     em, aero = emulation_model
     rho = aero["density"]

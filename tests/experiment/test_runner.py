@@ -292,6 +292,35 @@ def test_bad_inputs_refused(rig):
         experiment.Rig(rig.article, delay_s=-0.001)
     with pytest.raises(experiment.RigInputError, match=r"computational delay of 0.0001 s: must be a non-negative multiple"):
         experiment.Rig(rig.article, delay_s=1e-4)
+    with pytest.raises(experiment.RigInputError, match=r"force lookup 'linear': expected one of amplitude, deadzone-inverse"):
+        experiment.Rig(rig.article, force_lookup="linear")
+
+
+def test_deadzone_inverse_lets_small_commands_through(article):
+    """A control law's commands of tenths of a newton: through the amplitude curves' inverse the
+    coil force follows them at well under their size; through the deadzone inverse it follows
+    them whole (what ``rig.aero.wind_tunnel.law_force_lookup`` relies on)."""
+    t = np.arange(2000) / RATE
+    u = 0.08 * np.column_stack([np.sin(2 * np.pi * 0.7 * t), np.cos(2 * np.pi * 1.1 * t)])  # N
+
+    class Replay:
+        name, output_unit, n_inputs, n_outputs, dt = "replay", "N", 4, 2, 1 / RATE
+
+        def reset(self):
+            self.k = 0
+
+        def step(self, y):
+            self.k += 1
+            return u[min(self.k - 1, len(u) - 1)]
+
+    slopes = {}
+    for lookup in experiment.FORCE_LOOKUPS:
+        run = experiment.Rig(article, force_lookup=lookup).run(np.zeros((len(t), 2)), Replay(), seed=1)
+        assert run.metadata["force_lookup"] == lookup
+        cmd, coil = run["control_output"], run["coil_force_n"][:, [1, 3]]
+        slopes[lookup] = [float(np.polyfit(cmd[5:, j], coil[5:, j], 1)[0]) for j in range(2)]
+    assert max(slopes["amplitude"]) < 0.8, slopes
+    np.testing.assert_allclose(slopes["deadzone-inverse"], 1.0, atol=0.02)
 
 
 def test_controller_file_round_trip(tmp_path):

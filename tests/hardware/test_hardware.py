@@ -232,3 +232,29 @@ def test_stand_refuses_bad_input(tmp_path, capsys, args, message):
     assert cli.main(["calibrate-actuators", "--out", str(out), *args]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_deadzone_model_recovers_each_unit_from_its_curve(seed):
+    units = make_units(seed=seed)
+    cal = ActuatorCalibration.nominal(units)
+    for j, u in enumerate(units.values()):
+        d, k = cal.deadzone_model(j)
+        assert d == pytest.approx(u.deadzone_v, rel=1e-5)
+        assert k == pytest.approx(u.gain_n_per_v, rel=1e-5)
+
+
+def test_deadzone_inverse_through_the_drive_chain():
+    """Each sample's force equals its command (to the 16-bit converter and the current loop's
+    lag on a slow command) once the inverse lifts it over the deadzone; zero stays zero."""
+    units = make_units(seed=1)
+    pair = [units[n] for n in ("aileron_left", "aileron_right")]
+    inv = ActuatorCalibration.nominal(units).deadzone_inverse((1, 3))
+    chain = DriveChain(pair, 1 / SAMPLE_RATE_HZ)
+    t = np.arange(1000) / SAMPLE_RATE_HZ
+    f = 0.05 * np.column_stack([np.sin(2 * np.pi * t), -np.sin(2 * np.pi * 0.5 * t)])
+    out = np.array([chain.step(np.array(inv(x))) for x in f])
+    np.testing.assert_allclose(out[20:], f[20:], atol=2e-3)
+    assert inv(np.zeros(2)) == (0.0, 0.0)
+    with pytest.raises(ValueError, match=r"gain -1.0 N/V"):
+        type(inv)([(0.25, -1.0)])
