@@ -54,6 +54,13 @@ PARTNER_MAX_ZETA = 0.3
 MAX_MACH = 1.0
 ONLINE_FIRST_PERIODS = 4  # the growing-response stop's first estimate: four periods of free decay
 ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.GrowingResponse)
+# With a control law on, the law feeds the accelerometer noise to the stingers and the free decay
+# sinks into a stationary random response (rig.aero.suppression.noise_floor). A record at that
+# floor holds no growth rate: an identification there reads the random response as a pole near
+# zero damping (on the rig: a decaying FS-LQG run read +0.24 1/s on-line). A period counts while
+# its encoder RMS exceeds this multiple of the floor's on some channel: the free response's power
+# then at least three times the noise's.
+FLOOR_FACTOR = 2.0
 
 
 class WindTunnelInputError(ValueError):
@@ -237,17 +244,52 @@ def root_at(tm: tunnel.TunnelModel, density: float, speed: float, sweep: pk.Swee
     return complex(lam[int(np.argmin(np.abs(lam - sweep.p[s, mode])))])
 
 
-def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0):
+def estimate_counts(encoders: np.ndarray, period_n: int, floor_m: np.ndarray | None) -> bool:
+    """Whether the on-line growth estimate on ``encoders`` (n, 4) m counts, with a law's noise
+    floor ``floor_m`` (4,) m RMS (always without one, the open loop): the last period
+    (``period_n`` samples) must stand out of the floor by ``FLOOR_FACTOR`` on some channel, and
+    the last two periods must not be smaller than the two before (RMS over the channels). The second rule is for
+    the closed loop's closely spaced poles: the estimator's pole beside the regulator's, a few
+    hundredths of a hertz apart, beat over tens of seconds, and an identification on a shorter
+    record can read the beat as one growing pole while the response shrinks (on the rig:
+    FS-LQG in configuration 3 at 31.26 m/s read +0.036 1/s on-line, its envelope falling from
+    2.3 to 0.7 mm, the full record -0.028 1/s)."""
+    if floor_m is None:
+        return True
+    y = np.asarray(encoders, dtype=float)
+    last = y[-period_n:].std(axis=0)
+    if np.max(last / np.maximum(floor_m, 1e-12)) < FLOOR_FACTOR:
+        return False
+    if len(y) < 4 * period_n:
+        return True
+    return bool(np.linalg.norm(y[-2 * period_n:].std(axis=0)) >= np.linalg.norm(y[-4 * period_n:-2 * period_n].std(axis=0)))
+
+
+def closed_loop_root(em: emulation.EmulationModel, speed: float, density: float, law, p_open: complex) -> complex:
+    """The watched root with a control law on: the pole of the rig's sampled loop on the
+    configuration's model (``suppression.closed_loop_poles``) nearest the open loop's root
+    ``p_open`` (1/s) in frequency. The identification picks the decay's pole nearest the
+    watched root: the open loop's, growing above V_f, would draw it to a growing pole."""
+    poles = suppression.closed_loop_poles(em, speed, density, law)
+    poles = poles[np.isfinite(poles) & (poles.imag > 0)]
+    return complex(poles[np.argmin(np.abs(poles.imag - abs(p_open.imag)))])
+
+
+def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0, floor_m: np.ndarray | None = None):
     """The rig's interlock with the flutter test's stop on a growing free response: the watched
     root's growth rate identified on-line (``identify_decay``, the same ERA as the speed's
     result) on the free decay from 1 s after the burst (``burst_s``), the identification's start,
     first after ``ONLINE_FIRST_PERIODS`` periods of the pre-test root ``p_pre`` (1/s), then every
-    period; stopped at ``ONLINE_CONFIRM`` positive estimates in a row."""
+    period; stopped at ``ONLINE_CONFIRM`` positive estimates in a row. With a law's noise floor
+    ``floor_m`` (4,) m RMS, an estimate counts only under ``estimate_counts``' rules."""
     from rig import experiment
 
     period = 2 * np.pi / abs(p_pre.imag)
+    period_n = max(1, int(round(period * rate_hz)))
 
     def estimate(encoders: np.ndarray) -> float | None:
+        if not estimate_counts(encoders, period_n, floor_m):
+            return None
         ident = identify_decay(encoders, rate_hz, 0, p_pre)
         return None if ident is None else ident.growth_rate
 
@@ -356,7 +398,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     predicted = {"p-rfa": watched, "p-k": p_k.first, "p-rfa wing": next((c for c in p_rfa.crossings if not c.name.startswith("suspension")
                                                                           and c.kind == "flutter"), None)}
     partner = _partner_mode(p_rfa, watched)
-    em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES else None
+    em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
     design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
         controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
     laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
@@ -374,7 +416,9 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             b[:, 1] *= -1
         volts[:len(b)] = b
         ctrl = law
-        limits = flutter_interlock(burst_s, p_pre)
+        floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
+        p_watch = p_pre if law is None else closed_loop_root(em, float(U), density, law, p_pre)
+        limits = flutter_interlock(burst_s, p_watch, floor_m=floor)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
             rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits, force_lookup=lookup)
@@ -385,13 +429,16 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
         meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
-                "wind_tunnel_mode": mode, "run_name": name}
+                "wind_tunnel_mode": mode, "run_name": name,
+                "encoder_noise_floor_m": None if floor is None else [float(x) for x in floor],
+                "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)]}
         run = rig_.run(volts, ctrl, n / 500, seed=seed, metadata=meta)
         tare = run.tare["encoder_m"].data
         enc = run["encoder_m"] - tare.mean(axis=0) if len(tare) else run["encoder_m"]
-        ident = identify_decay(enc, run.sample_rate_hz, int(round((burst_s + 1.0) * 500)), p_pre, p_partner=p_part)
+        start = int(round((burst_s + 1.0) * 500))
+        ident = identify_decay(enc, run.sample_rate_hz, start, p_watch, p_partner=p_part)
         if ident is None:  # a short record (stopped early): from mid-burst
-            ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_pre, p_partner=p_part)
+            ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_watch, p_partner=p_part)
         if not run.ok:
             status = "stopped by the interlock" + (" (growing response)" if "growing response" in run.status else "")
         elif ident is None:

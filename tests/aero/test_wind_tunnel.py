@@ -141,6 +141,29 @@ def test_flutter_interlock_stops_a_growing_free_decay_and_not_a_beating_stable_o
     assert len(mon.growth.rates) > 8 and all(g < 0 for _, g in mon.growth.rates), mon.growth.rates
 
 
+def test_with_a_law_on_estimates_count_only_above_the_noise_floor_and_while_not_shrinking():
+    """``estimate_counts`` on synthetic encoders (0.7 Hz, four channels): without a floor every
+    estimate counts; with a floor, not at the floor, not while the response shrinks (two
+    decaying roots 0.026 Hz apart, the closed loop's regulator and estimator poles), but a
+    growing response above the floor counts."""
+    rate, f = 500.0, 0.7
+    n_p = int(round(rate / f))
+    t = np.arange(int(12 * rate)) / rate
+    rng = np.random.default_rng(2)
+    floor = np.full(4, 1e-4)
+
+    def enc(x):
+        return x[:, None] * np.array([1.0, 0.8, 1.0, 0.8]) + floor * rng.standard_normal((len(t), 4))
+
+    at_floor = enc(np.zeros(len(t)))
+    beating = enc(1e-3 * (np.exp(-0.05 * t) * np.sin(2 * np.pi * 0.696 * t) + np.exp(-0.1 * t) * np.sin(2 * np.pi * 0.670 * t)))
+    growing = enc(5e-4 * np.exp(0.03 * t) * np.sin(2 * np.pi * f * t))
+    assert wt.estimate_counts(at_floor, n_p, None)
+    assert not wt.estimate_counts(at_floor, n_p, floor)
+    assert not wt.estimate_counts(beating, n_p, floor)
+    assert wt.estimate_counts(growing, n_p, floor)
+
+
 def test_era_recovers_a_damped_pair():
     fs, t = 50.0, np.arange(1000) / 50.0
     p = complex(-0.05, 2 * np.pi * 0.7)
