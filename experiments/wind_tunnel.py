@@ -2,6 +2,7 @@
 
     ironbird wind-tunnel --config N --mode {truth,emulated} --speeds V1,V2,... --out DIR
                          [--match suspension|all|elastic] [--controller none|FS-LQG|FS-LQG-nominal|FILE.npz] [--density RHO] [--mach M] [--decay S] [--seed K] [--rerun save|off]
+                         [--hold step|sample|midpoint]
 
 At each speed (m/s, increasing) the rig runs as it is with the doublet lattice's loads from the
 Roger approximation's lag states on its wing segments (``rig.aero.tunnel``): a sine burst on the
@@ -43,6 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--decay", type=float, default=20.0, help="free decay recorded after each burst (s, default 20)")
     p.add_argument("--seed", type=int, default=1, help="seed of the runs' noise (default 1)")
     p.add_argument("--rerun", choices=("save", "off"), default="save", help="a Rerun recording per speed (default save)")
+    p.add_argument("--hold", default=None, help="truth: the aerodynamic load's hold in time (step, sample, midpoint; "
+                   "default [aero] load_hold; rig/aero/tunnel.py derives each one's error)")
     p.add_argument("--parameters", type=Path, default=None)
     p.add_argument("--configurations", type=Path, default=None)
     return p
@@ -66,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         wt.check_inputs(speeds, 1.0 if args.density is None else args.density, 0.0 if args.mach is None else args.mach)
         test = wt.run_wind_tunnel(args.config, speeds, args.out, mode=args.mode, controller=args.controller, density=args.density,
                                   mach=args.mach, decay_s=args.decay, seed=args.seed, match=args.match, record=record_run if args.rerun == "save" else None,
-                                  parameters=args.parameters, configurations=args.configurations, progress=progress)
+                                  parameters=args.parameters, configurations=args.configurations, progress=progress,
+                                  hold=args.hold)
     except (wt.WindTunnelInputError, AeroParameterError, ValueError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -1,5 +1,5 @@
-"""``ironbird bench``'s rows in air: the virtual wind tunnel (the load per physics step and held
-per sample) and the dry wind tunnel (``--mode emulated`` as the hardware runs it), on the bench's
+"""``ironbird bench``'s rows in air: the virtual wind tunnel (the load per physics step, held
+per sample from its start, and held per sample at its midpoint: ``tunnel.HOLDS``) and the dry wind tunnel (``--mode emulated`` as the hardware runs it), on the bench's
 chirp, timed by the bench's own ``best``."""
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ def air_rows(prm, article, base_rig, speed: float, volts, duration_s: float, see
     tm = tunnel.build(setup, article.config.id, article)
     steps = (base_rig.n_tare + len(volts)) * base_rig.substeps
     rows = []
-    for label, every in (("per physics step", True), ("per sample, held", False)):
-        tunnel_rig = experiment.Rig(article, physics_hook=tunnel.WindTunnel(tm, speed, aero["density"], every_substep=every))
+    for label, hold in (("per physics step", "step"), ("per sample, held", "sample"), ("per sample, midpoint", "midpoint")):
+        tunnel_rig = experiment.Rig(article, physics_hook=tunnel.WindTunnel(tm, speed, aero["density"], hold=hold))
         rows.append((f"wind tunnel {speed:g} m/s, aero {label}", *best(lambda: tunnel_rig.run(volts, None, duration_s, seed=seed).status)))
     emu, emu_rig = wind_tunnel.emulated_rig(emulation.build(tm, article), article, speed, aero["density"], volts)
     ran = []

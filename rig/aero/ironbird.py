@@ -35,14 +35,18 @@ AERO_KEYS = {
     "reduced_k_max": "1",
 }
 AERO_STATUSES = ("assumed", "derived", "design choice")
+# Entries whose value is a name from a closed set (no unit): the wind tunnel's load hold in time
+# (``rig.aero.tunnel.HOLDS``; here, so the parameter file is checked before any model is built).
+AERO_CHOICES = {"load_hold": ("step", "sample", "midpoint")}
 
 
 class AeroParameterError(ValueError):
     """The parameter file's [aero] table is missing, malformed or holds an unusable value."""
 
 
-def aero_parameters(path: str | Path) -> dict[str, float]:
-    """The [aero] table of the parameter file at ``path`` (values, SI), validated."""
+def aero_parameters(path: str | Path) -> dict[str, float | str]:
+    """The [aero] table of the parameter file at ``path`` (values, SI; ``AERO_CHOICES``' entries
+    as their names), validated."""
     raw = tomllib.loads(Path(path).read_text()).get("aero")
     if not isinstance(raw, dict):
         raise AeroParameterError(f"{path}: no [aero] table")
@@ -60,7 +64,17 @@ def aero_parameters(path: str | Path) -> dict[str, float]:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (v < 0 if key == "mach" else v <= 0):
             raise AeroParameterError(f"{where} = {v!r}: must be a finite positive number")
         out[key] = float(v)
-    unknown = set(raw) - set(AERO_KEYS)
+    for key, names in AERO_CHOICES.items():
+        item = raw.get(key)
+        where = f"{path}: [aero] {key}"
+        if not isinstance(item, dict) or "value" not in item:
+            raise AeroParameterError(f"{where}: missing, or not a {{ value = ..., status = ... }} table")
+        if item.get("status") not in AERO_STATUSES:
+            raise AeroParameterError(f"{where}: status {item.get('status')!r}, expected one of {AERO_STATUSES}")
+        if item["value"] not in names:
+            raise AeroParameterError(f"{where} = {item['value']!r}: expected one of {', '.join(names)}")
+        out[key] = item["value"]
+    unknown = set(raw) - set(AERO_KEYS) - set(AERO_CHOICES)
     if unknown:
         raise AeroParameterError(f"{path}: [aero] has unknown entries {sorted(unknown)}")
     return out

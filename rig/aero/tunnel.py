@@ -21,14 +21,39 @@ aerodynamics sees:
   (``BoxMotion.point_jacobian``, the spline's ``mj_jac``; linear theory), summed into one
   (nv, m) matrix per Roger term: ``data.qfrc_applied = q_inf * sum_t G_t z_t``.
 - **Lag states.** x_l' = eta' - (U / b) beta_l x_l per lag l and mode. Over each interval of
-  length h (one physics step, or one DAQ sample with ``every_substep=False``) the motion is taken
+  length h (one physics step, or one DAQ sample in the per-sample holds) the motion is taken
   linear in time (eta' constant = the interval's mean Delta eta / h), for which the discretisation
   is exact: x(t + h) = e^{-a h} x(t) + (1 - e^{-a h}) / (a h) * Delta eta, a = beta_l U / b.
-- **Hold.** The force computed at a step's start acts over that step (MuJoCo's applied force is
-  constant within ``mj_step``); with the default ``every_substep=True`` that is the 0.25 ms
-  physics step, a 0.125 ms mean delay (0.3 degree of phase at 6.4 Hz). The apparent-mass term
-  uses the acceleration of the step before (``data.qacc``): explicit, stable while the air's
-  apparent mass stays far below the steel's.
+- **Hold** (``hold``; the default is ``[aero] load_hold`` of the parameter file, where the choice
+  and its grounds are recorded). MuJoCo's applied force is constant within ``mj_step``, so any
+  load is held over some interval; which one, and at what instant it is evaluated, sets its error:
+
+  - ``"step"``: recomputed before every physics step (length h) from the state at the step's
+    start: a mean delay of h / 2, an error of first order, O(h).
+  - ``"sample"``: once per DAQ sample (length H = substeps x h) from the state at its start, held
+    over it: a mean delay of H / 2, first order, O(H).
+  - ``"midpoint"``: once per sample, evaluated at the sample's midpoint t_m = t_k + H / 2 by
+    extrapolating the state over H / 2: eta_m = eta + eta' H / 2, eta'_m = eta' + eta'' H / 2,
+    eta''_m = eta'' (held), the lag states advanced exactly over H / 2 with eta' constant,
+    x_m = e^{-a H/2} x + (1 - e^{-a H/2}) / (a H / 2) * (eta' H / 2); the lag states themselves
+    still advance exactly over the whole sample as above.
+
+  **Error of the midpoint hold**, against the interval's time-average of the load
+  f(t) = W z(t), z = (eta, eta', eta'', x), along the true motion. About t_m the odd terms cancel:
+  mean f = f(t_m) + f''(t_m) H^2 / 24 + O(H^4), so a load linear in time is held exactly. The
+  extrapolation errs by eta(t_m) - eta_m = eta'' H^2 / 8 + O(H^3) and
+  eta'(t_m) - eta'_m = eta''' H^2 / 8 + eta''' h H / 2 + O(H^3) (``data.qacc`` is one physics step
+  old), and the lag states at t_m by the response of x' = eta' - a x to
+  eta'(t) - eta'(t_k) = eta'' (t - t_k) over H / 2, at most eta'' H^2 / 8 (the lag states at t_k,
+  from the update exact for linear motion over whole samples, carry an error of the same order,
+  the chord slope Delta eta / H being eta'(t_m) + O(H^2)). So the displacement,
+  velocity and lag terms of the held load equal the interval's mean to second order, O(H^2): for
+  harmonic motion at omega, a relative error of order (omega H)^2 / 8 and no phase lag to first
+  order (the start-of-interval holds lag by omega h / 2 or omega H / 2 rad). The apparent-mass
+  term alone stays first order: eta'' is held from one physics step before the sample's start, so
+  it lags its midpoint value by H / 2 + h, an error -(H / 2 + h) eta''' times the air's apparent
+  mass, small against the steel's (as for the explicit term's stability). In ``"step"`` mode the
+  acceleration term lags by h, the others by h / 2.
 """
 
 from __future__ import annotations
@@ -40,6 +65,8 @@ import numpy as np
 
 from rig.aero import gaf as gafs, ironbird, rfa as rfas, spline, structure
 
+HOLDS = ironbird.AERO_CHOICES["load_hold"]  # ("step", "sample", "midpoint")
+
 
 @dataclass(frozen=True)
 class TunnelModel:
@@ -49,7 +76,8 @@ class TunnelModel:
     ``rfa`` (the modal Roger fit the p-method solves), ``box_rfa`` (the box forces' fit, same
     lags; A: (3 + n, n_real, m)), ``G`` (3 + n, nv, m): generalised force of the box forces per
     Roger term, ``segment_bodies`` (names) and ``S`` (3 + n, n_seg, 3, m): the world force on each
-    body per Roger term, for recording; ``fit_error`` the modal fit's error (relative, k <= rfa_k_max).
+    body per Roger term, for recording; ``fit_error`` the modal fit's error (relative, k <= rfa_k_max);
+    ``hold``: the load's hold in time (one of ``HOLDS``, ``[aero] load_hold``), the hook's default.
     """
 
     config: int
@@ -64,6 +92,7 @@ class TunnelModel:
     segment_points: np.ndarray
     fit_error: float
     projection_error: float
+    hold: str = "step"
 
     @property
     def b_ref(self) -> float:
@@ -100,26 +129,32 @@ def build(setup: ironbird.FlutterSetup, config_id: int, article=None) -> TunnelM
     S = np.einsum("sb,bx,tbm->tsxm", onehot, normals, boxes.A)
     centre = np.array([grid.world(grid.load[real][onehot[s] > 0]).mean(axis=0) for s in range(len(bodies))])
     return TunnelModel(config_id, basis, basis.shapes.T @ modes.M, np.array(article.qpos_eq, dtype=float), modal, boxes, G,
-                       bodies, S, centre, modal.fit_error(table, k_max), projection_error)
+                       bodies, S, centre, modal.fit_error(table, k_max), projection_error, setup.aero["load_hold"])
 
 
 class WindTunnel:
     """The physics hook (``rig.experiment.Rig(..., physics_hook=WindTunnel(...))``): the air at
     ``speed`` (m/s) and ``density`` (kg/m^3) on the article, from the RFA's lag states.
 
-    ``every_substep`` (default True): recompute the load before every physics step; False:
-    once per DAQ sample, held over its substeps. ``record_segments``: keep each DAQ sample's
+    ``hold`` (default ``model.hold``, the parameter file's ``[aero] load_hold``): ``"step"``,
+    recompute the load before every physics step; ``"sample"``, once per DAQ sample from the state
+    at its start, held over its substeps; ``"midpoint"``, once per sample at the sample's midpoint
+    by extrapolation (module docstring: the orders). ``record_segments``: keep each DAQ sample's
     world force on every body carrying boxes (``segment_loads``, N, (samples, n_seg, 3), tare
     included) for the recording.
     """
 
-    def __init__(self, model: TunnelModel, speed: float, density: float, *, every_substep: bool = True,
+    def __init__(self, model: TunnelModel, speed: float, density: float, *, hold: str | None = None,
                  record_segments: bool = False):
         for name, v in (("speed", speed), ("density", density)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise ValueError(f"wind tunnel {name} {v!r}: must be a finite non-negative number")
+        hold = model.hold if hold is None else hold
+        if hold not in HOLDS:
+            raise ValueError(f"wind tunnel load hold {hold!r}: expected one of {', '.join(HOLDS)}")
         self.tm, self.speed, self.density = model, float(speed), float(density)
-        self.every_substep, self.record_segments = bool(every_substep), bool(record_segments)
+        self.hold, self.record_segments = hold, bool(record_segments)
+        self.every_substep = hold == "step"  # the loop's protocol: False calls apply once per sample
         self.reads_sensors = False  # the state (qpos, qvel, qacc) only: the loop may skip the sensors between samples
         self.name = f"wind tunnel {self.speed:g} m/s, {self.density:g} kg/m^3"
         self.segment_loads: list[np.ndarray] = []
@@ -127,8 +162,11 @@ class WindTunnel:
     def reset(self, model, data) -> None:
         tm, U = self.tm, self.speed
         m, n = tm.basis.m, tm.rfa.n_lags
+        self.m, self.n = m, n
+        from rig.hardware.daq import SAMPLE_RATE_HZ
+
         self.h = model.opt.timestep
-        self.substeps = None
+        self.substeps = max(1, int(round(1.0 / (SAMPLE_RATE_HZ * self.h))))
         self.q_inf = 0.5 * self.density * U ** 2
         r = tm.b_ref / U if U > 0 else 0.0
         scale = np.array([1.0, r, r * r] + [1.0] * n)
@@ -142,9 +180,13 @@ class WindTunnel:
         self.Z = np.zeros((3 + n, m))
         self.Zflat = self.Z.reshape(-1)
         self.Z3, self.X = self.Z[:3], self.Z[3:]
+        # The midpoint hold's state at t_k + H / 2 (the load's argument; Z keeps t_k's).
+        self.Zm = np.zeros_like(self.Z)
+        self.half = 0.5 * self.substeps * self.h
+        self._eh, self._gh = self._decay(self.half)
+        self.Zload = (self.Zm if self.hold == "midpoint" else self.Z).reshape(-1)
         self.Y = np.zeros((3, model.nv))
         self.f = np.zeros(model.nv)
-        self.m, self.n = m, n
         self.eta_prev = self.eta_eq.copy()  # the article starts at rest at equilibrium
         self.last_i = None
         self._steps = None
@@ -176,17 +218,21 @@ class WindTunnel:
             X += self._g * (Z[0] - self.eta_prev)
         self.last_i = i
         self.eta_prev[:] = Z[0]
+        if self.hold == "midpoint":
+            Zm, half = self.Zm, self.half
+            np.multiply(Z[1], half, out=Zm[0])
+            np.multiply(self._gh, Zm[0], out=Zm[3:])  # the lag states' input over H / 2: eta' H / 2
+            Zm[3:] += self._eh * self.X
+            Zm[0] += Z[0]
+            np.multiply(Z[2], half, out=Zm[1])
+            Zm[1] += Z[1]
+            Zm[2] = Z[2]
         f = self.f
-        np.matmul(self.W, self.Zflat, out=f)
+        np.matmul(self.W, self.Zload, out=f)
         f -= self.c
         data.qfrc_applied[:] = f
-        if self.record_segments:
-            if self.substeps is None:
-                from rig.hardware.daq import SAMPLE_RATE_HZ
-
-                self.substeps = max(1, int(round(1.0 / (SAMPLE_RATE_HZ * self.h))))
-            if i % self.substeps == 0:
-                self.segment_loads.append(self.Sw @ self.Zflat - self.Sw[:, :, :self.m] @ self.eta_eq)
+        if self.record_segments and i % self.substeps == 0:
+            self.segment_loads.append(self.Sw @ self.Zload - self.Sw[:, :, :self.m] @ self.eta_eq)
 
     def segment_array(self) -> np.ndarray:
         return np.array(self.segment_loads) if self.segment_loads else np.zeros((0, len(self.tm.segment_bodies), 3))

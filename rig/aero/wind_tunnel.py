@@ -292,13 +292,15 @@ def _fmt(x) -> str:
 
 def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", controller: str = "none", density: float | None = None,
                     mach: float | None = None, decay_s: float = DECAY_S, seed: int = 1, record=None,
-                    parameters=None, configurations=None, progress=None, match: str = "suspension") -> WindTunnelTest:
+                    parameters=None, configurations=None, progress=None, match: str = "suspension",
+                    hold: str | None = None) -> WindTunnelTest:
     """The flutter test of configuration ``config`` at ``speeds`` (m/s, increasing); files under ``out``.
 
     ``record(article, run, path, name=..., overlay=...)``: writes a speed's Rerun recording (such as
     ``rig.report.live.record_run``); None writes none. ``mode``: ``truth`` (the box forces in the
     physics, ``tunnel``) or ``emulated`` (the dry wind tunnel: the four stingers driven by
-    ``emulation.Emulator`` from the accelerometers, its reduction matching the ``match`` modes)."""
+    ``emulation.Emulator`` from the accelerometers, its reduction matching the ``match`` modes).
+    ``hold``: the truth's load hold in time (``tunnel.HOLDS``; default ``[aero] load_hold``)."""
     from rig import experiment
     from rig.experiment import signals
     from rig.experiment.h5 import write_run
@@ -321,6 +323,9 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         experiment.check_controller(fixed)
     if match not in emulation.MATCH:
         raise WindTunnelInputError(f"--match {match!r}: expected one of {', '.join(emulation.MATCH)}")
+    hold = aero["load_hold"] if hold is None else hold
+    if hold not in tunnel.HOLDS:
+        raise WindTunnelInputError(f"--hold {hold!r}: expected one of {', '.join(tunnel.HOLDS)}")
     ctrl_name = controller if controller in suppression.NAMES else (getattr(fixed, "name", "none") if fixed is not None else "none")
 
     grid_speeds = np.linspace(aero["speed_min"], max(aero["speed_max"], speeds[-1] * 1.05), int(aero["speed_count"]))
@@ -359,7 +364,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         ctrl = law
         limits = flutter_interlock(burst_s, p_pre)
         if mode == "truth":
-            hook = tunnel.WindTunnel(tm, float(U), density, record_segments=record is not None)
+            hook = tunnel.WindTunnel(tm, float(U), density, hold=hold, record_segments=record is not None)
             rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits)
         else:
             hook = None
@@ -368,7 +373,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
         meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
-                "wind_tunnel_mode": mode, "run_name": name}
+                "wind_tunnel_mode": mode, "run_name": name, **({"aero_load_hold": hold} if mode == "truth" else {})}
         run = rig_.run(volts, ctrl, n / 500, seed=seed, metadata=meta)
         tare = run.tare["encoder_m"].data
         enc = run["encoder_m"] - tare.mean(axis=0) if len(tare) else run["encoder_m"]

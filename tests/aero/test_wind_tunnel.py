@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -226,3 +227,117 @@ def test_a_run_above_flutter_is_stopped_by_the_interlock_with_its_data_kept(tmp_
             assert all(g is not None and (g < 0 if done else g > 0) for g in (rates if done else rates[-wt.ONLINE_CONFIRM:]))
     crossing = test.flutter["tunnel: growth-rate zero crossing"]
     assert crossing is not None and below.speed < crossing < over.speed
+
+
+def _held_load_errors(article, tm, density, speed, w, holds, samples=3):
+    """The relative error of each hold's load (``tunnel.WindTunnel``, generalised force (nv,)) over
+    DAQ sample ``samples`` against the exact time-average over that sample of the continuous-time
+    load, on a prescribed harmonic motion q = q_eq + Phi Re(A e^{i w t}) (w rad/s) with the lag
+    states in their exact steady state, the hook fed the exact state at every call (qacc one physics
+    step old, as the loop gives it). The motion is run in cosine and sine phase and the two combined
+    into the complex response, so the errors do not depend on the phase at the sample. Per hold:
+    (error, error less the stated apparent-mass term of the midpoint hold, w H)."""
+    import mujoco
+
+    from rig.aero import tunnel
+
+    m = article.model
+    data = mujoco.MjData(m)
+    rng = np.random.default_rng(3)
+    A0 = (rng.standard_normal(tm.basis.m) + 1j * rng.standard_normal(tm.basis.m)) * 1e-3
+    a = tm.rfa.lags * speed / tm.b_ref
+    lag = (1j * w / (1j * w + a))[:, None]  # steady state of x' = eta' - a x
+    out = {}
+    for hold in holds:
+        held_c = mean_c = apparent_c = 0
+        for phase in (1.0, 1j):  # Re(-i A e^{iwt}) = Im(A e^{iwt}): held_c = held(A) + i held(-i A)
+            A = A0 / phase
+            PA = tm.projector @ (tm.basis.shapes @ A)  # the modal amplitudes as the hook projects them
+
+            def state(t):
+                e = np.exp(1j * w * t)
+                return ((tm.basis.shapes @ (A * e)).real, (tm.basis.shapes @ (1j * w * A * e)).real,
+                        (tm.basis.shapes @ (-w * w * A * e)).real, (lag * PA * e).real)
+
+            hook = tunnel.WindTunnel(tm, speed, density, hold=hold)
+            data.qpos[:] = article.qpos_eq
+            mujoco.mj_forward(m, data)
+            hook.reset(m, data)
+            h, n = hook.h, hook.substeps
+            H = n * h
+            loads = []
+            for i in range(0, (samples + 1) * n, 1 if hold == "step" else n):
+                dq, v, _, x = state(i * h)
+                data.qpos[:] = article.qpos_eq + dq
+                data.qvel[:] = v
+                data.qacc[:] = state(i * h - h)[2]
+                if i == 0:
+                    hook.X[:] = x
+                hook.apply(m, data, i)
+                if i >= samples * n:
+                    loads.append(data.qfrc_applied.copy())
+            t_m = (samples + 0.5) * H
+            avg = np.sin(w * H / 2) / (w * H / 2) * np.exp(1j * w * t_m)
+            zbar = np.concatenate([(PA * avg).real, (1j * w * PA * avg).real, (-w * w * PA * avg).real,
+                                   (lag * PA * avg).real.reshape(-1)])
+            third = (-1j * w ** 3 * PA * np.exp(1j * w * t_m)).real
+            held_c = held_c + phase * np.mean(loads, axis=0)  # "step": the per-step loads' mean over the sample
+            mean_c = mean_c + phase * (hook.W @ zbar)  # the equilibrium's tare cancels: c = W_0 eta_eq
+            # The midpoint hold's apparent-mass term, first order: -(H/2 + h) W_2 eta''' (tunnel's docstring).
+            apparent_c = apparent_c + phase * (-(H / 2 + h) * hook.W[:, 2 * tm.basis.m:3 * tm.basis.m] @ third)
+        scale = np.linalg.norm(mean_c)
+        out[hold] = (np.linalg.norm(held_c - mean_c) / scale, np.linalg.norm(held_c - mean_c - apparent_c) / scale, w * H)
+    return out
+
+
+def test_midpoint_hold_equals_the_samples_mean_load_to_second_order(tunnel_model, nominal):
+    """The holds' error orders (``rig.aero.tunnel``'s docstring) on harmonic motion at 2.5 and 5 Hz
+    (omega H = 0.031, 0.063): without the apparent-mass term the midpoint-held load equals the
+    sample's time-averaged load to second order (doubling omega H quadruples its error, below
+    (omega H)^2 / 4), the start-of-sample hold and the per-step loads' mean to first order only, as
+    a delay of H / 2 and h / 2 (doubling it doubles theirs); with the apparent mass, what is left
+    after its stated first-order term, -(H/2 + h) W_2 eta''', is second order again."""
+    import dataclasses
+
+    from rig.aero import tunnel
+
+    tm, aero = tunnel_model
+    no_mass = dataclasses.replace(tm, G=tm.G * (np.arange(len(tm.G)) != 2)[:, None, None])
+    U, rho = 25.0, aero["density"]
+    lo, hi = (_held_load_errors(nominal, no_mass, rho, U, 2 * np.pi * f, tunnel.HOLDS) for f in (2.5, 5.0))
+    assert 3.6 < hi["midpoint"][0] / lo["midpoint"][0] < 4.4, (lo, hi)
+    for hold in ("step", "sample"):
+        assert 1.9 < hi[hold][0] / lo[hold][0] < 2.1, (hold, lo, hi)
+    wH = lo["midpoint"][2]
+    assert lo["sample"][0] == pytest.approx(wH / 2, rel=0.05) and lo["step"][0] == pytest.approx(wH / 16, rel=0.05)
+    assert lo["midpoint"][0] < wH ** 2 / 4 and lo["midpoint"][0] < lo["step"][0]
+    full_lo, full_hi = (_held_load_errors(nominal, tm, rho, U, 2 * np.pi * f, ("midpoint",))["midpoint"] for f in (2.5, 5.0))
+    assert 3.6 < full_hi[1] / full_lo[1] < 4.4 and full_lo[1] < wH ** 2 / 4, (full_lo, full_hi)
+
+
+def test_the_load_hold_is_a_recorded_parameter_checked_before_any_work(tunnel_model, prm, tmp_path):
+    """``[aero] load_hold`` (status and grounds in the parameter file) is the hook's default; a
+    hold outside ``tunnel.HOLDS`` is refused, naming the value and where it came from, in the file,
+    the hook and the wind-tunnel test (before any run)."""
+    import tomllib
+
+    from rig.aero import ironbird, tunnel
+
+    tm, aero = tunnel_model
+    text = Path(prm.source).read_text()
+    entry = tomllib.loads(text)["aero"]["load_hold"]
+    assert entry["status"] in ironbird.AERO_STATUSES and "rig.aero.tunnel" in entry["note"]
+    assert aero["load_hold"] == entry["value"] == tm.hold and tm.hold in tunnel.HOLDS
+    for hold in tunnel.HOLDS:
+        hook = tunnel.WindTunnel(tm, 25.0, aero["density"], hold=hold)
+        assert hook.hold == hold and hook.every_substep == (hold == "step")
+    assert tunnel.WindTunnel(tm, 25.0, aero["density"]).hold == tm.hold
+    with pytest.raises(ValueError, match="'zoh'"):
+        tunnel.WindTunnel(tm, 25.0, aero["density"], hold="zoh")
+    bad = tmp_path / "parameters.toml"
+    bad.write_text(text.replace(f'load_hold = {{ value = "{entry["value"]}"', 'load_hold = { value = "zoh"'))
+    with pytest.raises(ironbird.AeroParameterError, match=r"load_hold = 'zoh': expected one of step, sample, midpoint"):
+        ironbird.aero_parameters(bad)
+    with pytest.raises(wt.WindTunnelInputError, match="--hold 'zoh'"):
+        wt.run_wind_tunnel(0, [10.0], tmp_path / "out", hold="zoh")
+    assert not (tmp_path / "out").exists()
