@@ -2,8 +2,8 @@
 
 The same flutter test (``wind_tunnel``: a 3-cycle sine burst on the gusts at the pre-test root's
 frequency, a free decay, ERA on the encoders) on a ladder of rigs from the truth (the box forces
-from the simulated state at every physics step) to the full emulation (the four stingers driven
-from the accelerometers' estimate), each variant's flutter speed found from its growth rates
+from the simulated state, held as ``[aero] load_hold`` says) to the full emulation (the four
+stingers driven from the accelerometers' estimate), each variant's flutter speed found from its growth rates
 (a secant search on the growth rate's zero, started from the truth's p-method speed):
 
 - ``truth``: the virtual wind tunnel;
@@ -89,9 +89,11 @@ class Bench:
         if variant == "truth":
             rig_ = experiment.Rig(self.article, physics_hook=tunnel.WindTunnel(self.tm, U, self.density))
         elif variant == "reduction":
-            rig_ = experiment.Rig(self.article, physics_hook=tunnel.WindTunnel(self.reduced, U, self.density))
+            rig_ = experiment.Rig(self.article, physics_hook=tunnel.WindTunnel(self.reduced, U, self.density, hold="step"))
         elif variant == "reduction+sampling":
-            rig_ = experiment.Rig(self.article, physics_hook=emulation.SampledHook(tunnel.WindTunnel(self.reduced, U, self.density)))
+            # The state at the sample's start, as the emulator sees it (not extrapolated), delayed by SampledHook.
+            inner = tunnel.WindTunnel(self.reduced, U, self.density, hold="sample")
+            rig_ = experiment.Rig(self.article, physics_hook=emulation.SampledHook(inner))
         else:
             state = "true" if variant == "emulated, true state" else "estimate"
             apply = {"emulated, ideal forces": "ideal", "emulated, distributed": "distributed"}.get(variant, "stingers")

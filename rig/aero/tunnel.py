@@ -34,26 +34,33 @@ aerodynamics sees:
     over it: a mean delay of H / 2, first order, O(H).
   - ``"midpoint"``: once per sample, evaluated at the sample's midpoint t_m = t_k + H / 2 by
     extrapolating the state over H / 2: eta_m = eta + eta' H / 2, eta'_m = eta' + eta'' H / 2,
-    eta''_m = eta'' (held), the lag states advanced exactly over H / 2 with eta' constant,
+    eta''_m = eta'' + (H / 2 + h) (eta'' - eta''_prev) / H (``data.qacc`` is the acceleration of
+    the step before, t_k - h; eta''_prev the previous sample's, one sample earlier), the lag
+    states advanced exactly over H / 2 with eta' constant,
     x_m = e^{-a H/2} x + (1 - e^{-a H/2}) / (a H / 2) * (eta' H / 2); the lag states themselves
     still advance exactly over the whole sample as above.
 
   **Error of the midpoint hold**, against the interval's time-average of the load
   f(t) = W z(t), z = (eta, eta', eta'', x), along the true motion. About t_m the odd terms cancel:
   mean f = f(t_m) + f''(t_m) H^2 / 24 + O(H^4), so a load linear in time is held exactly. The
-  extrapolation errs by eta(t_m) - eta_m = eta'' H^2 / 8 + O(H^3) and
-  eta'(t_m) - eta'_m = eta''' H^2 / 8 + eta''' h H / 2 + O(H^3) (``data.qacc`` is one physics step
-  old), and the lag states at t_m by the response of x' = eta' - a x to
-  eta'(t) - eta'(t_k) = eta'' (t - t_k) over H / 2, at most eta'' H^2 / 8 (the lag states at t_k,
-  from the update exact for linear motion over whole samples, carry an error of the same order,
-  the chord slope Delta eta / H being eta'(t_m) + O(H^2)). So the displacement,
-  velocity and lag terms of the held load equal the interval's mean to second order, O(H^2): for
-  harmonic motion at omega, a relative error of order (omega H)^2 / 8 and no phase lag to first
-  order (the start-of-interval holds lag by omega h / 2 or omega H / 2 rad). The apparent-mass
-  term alone stays first order: eta'' is held from one physics step before the sample's start, so
-  it lags its midpoint value by H / 2 + h, an error -(H / 2 + h) eta''' times the air's apparent
-  mass, small against the steel's (as for the explicit term's stability). In ``"step"`` mode the
-  acceleration term lags by h, the others by h / 2.
+  extrapolation errs by eta(t_m) - eta_m = eta'' H^2 / 8 + O(H^3),
+  eta'(t_m) - eta'_m = eta''' H^2 / 8 + eta''' h H / 2 + O(H^3) (the acceleration one physics step
+  old), eta''(t_m) - eta''_m = eta'''' (H / 2 + h)(3 H / 2 + h) / 2 + O(H^3) (a straight line
+  through two points H apart, continued H / 2 + h beyond the last), and the lag states at t_m
+  by the response of x' = eta' - a x to eta'(t) - eta'(t_k) = eta'' (t - t_k) over H / 2, at
+  most eta'' H^2 / 8 (the lag states at t_k, from the update exact for linear motion over whole
+  samples, carry an error of the same order, the chord slope Delta eta / H being
+  eta'(t_m) + O(H^2)). So every term of the held load equals the interval's mean to second order,
+  O(H^2): for harmonic motion at omega, a relative error of order (omega H)^2 / 8 and no phase
+  lag to first order (the start-of-interval holds lag by omega h / 2 or omega H / 2 rad).
+  Holding eta'' instead (from t_k - h) would leave the apparent-mass term first order, lagging by
+  H / 2 + h: a spurious damping of the air's apparent mass times omega^2 (H / 2 + h), largest on
+  the highest retained modes (README, The article in air: measured). The extrapolation's price
+  is the explicit apparent-mass loop's margin: for a mode whose apparent mass is r times its
+  structural mass, a_k = -r (g a_{k-1} - (g - 1) a_{k-2}), g = 1 + (H / 2 + h) / H, is stable
+  (Jury) for r < 1 / (2 g - 1) (``midpoint_mass_bound``), about 0.44 at 8 substeps, against r < 1
+  for the held acceleration; ``apparent_mass_ratio`` gives the model's r (a test holds it below).
+  In ``"step"`` mode the acceleration term lags by h, the others by h / 2.
 """
 
 from __future__ import annotations
@@ -132,6 +139,19 @@ def build(setup: ironbird.FlutterSetup, config_id: int, article=None) -> TunnelM
                        bodies, S, centre, modal.fit_error(table, k_max), projection_error, setup.aero["load_hold"])
 
 
+def apparent_mass_ratio(tm: TunnelModel, density: float) -> float:
+    """r: the air's apparent mass on the retained modes against their (unit, mass-normalised)
+    structural mass, the largest |eigenvalue| of -rho b^2 A_2 / 2 (independent of the speed)."""
+    return float(np.abs(np.linalg.eigvals(-0.5 * density * tm.b_ref ** 2 * tm.rfa.A[2])).max())
+
+
+def midpoint_mass_bound(substeps: int) -> float:
+    """The largest apparent-mass ratio r for which the midpoint hold's explicit, extrapolated
+    apparent-mass term is stable (module docstring): 1 / (2 g - 1), g = 1 + (H / 2 + h) / H."""
+    g = 1.0 + (0.5 * substeps + 1.0) / substeps
+    return 1.0 / (2.0 * g - 1.0)
+
+
 class WindTunnel:
     """The physics hook (``rig.experiment.Rig(..., physics_hook=WindTunnel(...))``): the air at
     ``speed`` (m/s) and ``density`` (kg/m^3) on the article, from the RFA's lag states.
@@ -188,6 +208,8 @@ class WindTunnel:
         self.Y = np.zeros((3, model.nv))
         self.f = np.zeros(model.nv)
         self.eta_prev = self.eta_eq.copy()  # the article starts at rest at equilibrium
+        self.acc_prev = None
+        self.acc_gain = (self.half + self.h) / (2 * self.half)  # (H / 2 + h) / H
         self.last_i = None
         self._steps = None
         self.segment_loads = []
@@ -227,6 +249,11 @@ class WindTunnel:
             np.multiply(Z[2], half, out=Zm[1])
             Zm[1] += Z[1]
             Zm[2] = Z[2]
+            if self.acc_prev is not None:  # the first sample starts at rest: nothing to extrapolate from
+                Zm[2] += self.acc_gain * (Z[2] - self.acc_prev)
+                self.acc_prev[:] = Z[2]
+            else:
+                self.acc_prev = Z[2].copy()
         f = self.f
         np.matmul(self.W, self.Zload, out=f)
         f -= self.c

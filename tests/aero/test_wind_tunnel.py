@@ -76,7 +76,7 @@ def test_tunnel_load_matches_the_rfa_time_domain_load(tunnel_model, nominal):
     article = nominal
     m = article.model
     data = mujoco.MjData(m)
-    hook = tunnel.WindTunnel(tm, 25.0, aero["density"])
+    hook = tunnel.WindTunnel(tm, 25.0, aero["density"], hold="step")
     data.qpos[:] = article.qpos_eq
     mujoco.mj_forward(m, data)
     hook.reset(m, data)
@@ -236,7 +236,7 @@ def _held_load_errors(article, tm, density, speed, w, holds, samples=3):
     states in their exact steady state, the hook fed the exact state at every call (qacc one physics
     step old, as the loop gives it). The motion is run in cosine and sine phase and the two combined
     into the complex response, so the errors do not depend on the phase at the sample. Per hold:
-    (error, error less the stated apparent-mass term of the midpoint hold, w H)."""
+    (relative error, w H)."""
     import mujoco
 
     from rig.aero import tunnel
@@ -249,7 +249,7 @@ def _held_load_errors(article, tm, density, speed, w, holds, samples=3):
     lag = (1j * w / (1j * w + a))[:, None]  # steady state of x' = eta' - a x
     out = {}
     for hold in holds:
-        held_c = mean_c = apparent_c = 0
+        held_c = mean_c = 0
         for phase in (1.0, 1j):  # Re(-i A e^{iwt}) = Im(A e^{iwt}): held_c = held(A) + i held(-i A)
             A = A0 / phase
             PA = tm.projector @ (tm.basis.shapes @ A)  # the modal amplitudes as the hook projects them
@@ -280,39 +280,36 @@ def _held_load_errors(article, tm, density, speed, w, holds, samples=3):
             avg = np.sin(w * H / 2) / (w * H / 2) * np.exp(1j * w * t_m)
             zbar = np.concatenate([(PA * avg).real, (1j * w * PA * avg).real, (-w * w * PA * avg).real,
                                    (lag * PA * avg).real.reshape(-1)])
-            third = (-1j * w ** 3 * PA * np.exp(1j * w * t_m)).real
             held_c = held_c + phase * np.mean(loads, axis=0)  # "step": the per-step loads' mean over the sample
             mean_c = mean_c + phase * (hook.W @ zbar)  # the equilibrium's tare cancels: c = W_0 eta_eq
-            # The midpoint hold's apparent-mass term, first order: -(H/2 + h) W_2 eta''' (tunnel's docstring).
-            apparent_c = apparent_c + phase * (-(H / 2 + h) * hook.W[:, 2 * tm.basis.m:3 * tm.basis.m] @ third)
         scale = np.linalg.norm(mean_c)
-        out[hold] = (np.linalg.norm(held_c - mean_c) / scale, np.linalg.norm(held_c - mean_c - apparent_c) / scale, w * H)
+        out[hold] = (np.linalg.norm(held_c - mean_c) / scale, w * H)
     return out
 
 
 def test_midpoint_hold_equals_the_samples_mean_load_to_second_order(tunnel_model, nominal):
     """The holds' error orders (``rig.aero.tunnel``'s docstring) on harmonic motion at 2.5 and 5 Hz
-    (omega H = 0.031, 0.063): without the apparent-mass term the midpoint-held load equals the
-    sample's time-averaged load to second order (doubling omega H quadruples its error, below
-    (omega H)^2 / 4), the start-of-sample hold and the per-step loads' mean to first order only, as
-    a delay of H / 2 and h / 2 (doubling it doubles theirs); with the apparent mass, what is left
-    after its stated first-order term, -(H/2 + h) W_2 eta''', is second order again."""
+    (omega H = 0.031, 0.063): the midpoint-held load equals the sample's time-averaged load to
+    second order (doubling omega H quadruples its error, below (omega H)^2 / 4), the
+    start-of-sample hold and the per-step loads' mean to first order only (doubling it doubles
+    theirs); without the apparent-mass term (whose acceleration is a step older) those two are pure
+    delays of H / 2 and h / 2. The midpoint hold's extrapolated apparent-mass loop is stable:
+    the model's apparent-mass ratio lies below the bound."""
     import dataclasses
 
     from rig.aero import tunnel
 
     tm, aero = tunnel_model
-    no_mass = dataclasses.replace(tm, G=tm.G * (np.arange(len(tm.G)) != 2)[:, None, None])
     U, rho = 25.0, aero["density"]
-    lo, hi = (_held_load_errors(nominal, no_mass, rho, U, 2 * np.pi * f, tunnel.HOLDS) for f in (2.5, 5.0))
-    assert 3.6 < hi["midpoint"][0] / lo["midpoint"][0] < 4.4, (lo, hi)
+    lo, hi = (_held_load_errors(nominal, tm, rho, U, 2 * np.pi * f, tunnel.HOLDS) for f in (2.5, 5.0))
+    wH = lo["midpoint"][1]
+    assert 3.6 < hi["midpoint"][0] / lo["midpoint"][0] < 4.4 and lo["midpoint"][0] < wH ** 2 / 4, (lo, hi)
     for hold in ("step", "sample"):
-        assert 1.9 < hi[hold][0] / lo[hold][0] < 2.1, (hold, lo, hi)
-    wH = lo["midpoint"][2]
-    assert lo["sample"][0] == pytest.approx(wH / 2, rel=0.05) and lo["step"][0] == pytest.approx(wH / 16, rel=0.05)
-    assert lo["midpoint"][0] < wH ** 2 / 4 and lo["midpoint"][0] < lo["step"][0]
-    full_lo, full_hi = (_held_load_errors(nominal, tm, rho, U, 2 * np.pi * f, ("midpoint",))["midpoint"] for f in (2.5, 5.0))
-    assert 3.6 < full_hi[1] / full_lo[1] < 4.4 and full_lo[1] < wH ** 2 / 4, (full_lo, full_hi)
+        assert 1.9 < hi[hold][0] / lo[hold][0] < 2.1 and lo[hold][0] > lo["midpoint"][0], (hold, lo, hi)
+    no_mass = dataclasses.replace(tm, G=tm.G * (np.arange(len(tm.G)) != 2)[:, None, None])
+    delay = _held_load_errors(nominal, no_mass, rho, U, 2 * np.pi * 2.5, ("step", "sample"))
+    assert delay["sample"][0] == pytest.approx(wH / 2, rel=0.05) and delay["step"][0] == pytest.approx(wH / 16, rel=0.05)
+    assert 0 < tunnel.apparent_mass_ratio(tm, rho) < tunnel.midpoint_mass_bound(8) == pytest.approx(1 / 2.25)
 
 
 def test_the_load_hold_is_a_recorded_parameter_checked_before_any_work(tunnel_model, prm, tmp_path):
