@@ -16,8 +16,8 @@ On one model (the article with the rig's stiction applied), measures
   through the per-sample loop with ``rig.aero.tunnel``'s aerodynamics as the physics hook, the
   load recomputed before every physics step, once per sample held from its start, and once per
   sample evaluated at its midpoint (``rig.aero.tunnel.HOLDS``; ``ironbird wind-tunnel`` runs the
-  parameter file's ``[aero] load_hold``); the aero's own cost is its wall time beyond the open loop's per-sample loop,
-  as a fraction of the bare step (goal <= 30 %); and the dry wind tunnel at the same speed
+  parameter file's ``[aero] load_hold``); the aero's own cost is its wall time beyond the open
+  loop's per-sample loop, as a fraction of the bare step (goal <= 30 %); and the dry wind tunnel at the same speed
   (``--mode emulated`` as the hardware runs it: ``rig.aero.emulation.Emulator`` as the rig's
   controller, the Kalman filter on the four accelerometers, Roger's aerodynamics, the four stinger
   forces through the calibration lookup), the same chirp on the gusts (goal <= 1.5x).

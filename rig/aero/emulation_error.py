@@ -3,8 +3,8 @@
 The same flutter test (``wind_tunnel``: a 3-cycle sine burst on the gusts at the pre-test root's
 frequency, a free decay, ERA on the encoders) on a ladder of rigs from the truth (the box forces
 from the simulated state, held as ``[aero] load_hold`` says) to the full emulation (the four
-stingers driven from the accelerometers' estimate), each variant's flutter speed found from its growth rates
-(a secant search on the growth rate's zero, started from the truth's p-method speed):
+stingers driven from the accelerometers' estimate), each variant's flutter speed found from its
+growth rates (a secant search on the growth rate's zero, started from the truth's p-method speed):
 
 - ``truth``: the virtual wind tunnel;
 - ``reduction``: the four least-squares stinger forces at the attachment sites in place of the
