@@ -194,6 +194,7 @@ def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
 
     with h5py.File(next(tmp_path.glob("*.h5")), "r") as f:
         assert f.attrs["airspeed_unit"] == "m/s" and f.attrs["airspeed_m_s"] > 0 and f["aero/segment_force_n"].attrs["unit"] == "N"
+        assert json.loads(f.attrs["metadata"])["aero_load_hold"] == test.model.hold  # the parameter file's [aero] load_hold
     assert len(list(tmp_path.glob("*.rrd"))) == 6
 
 
