@@ -22,12 +22,14 @@ The predicted margins are the robustness analysis's modal-delta sweep (``rig.ana
 each controller's design model with the thesis's measured U; each draw's delta is fitted to its
 surveyed table-mode frequencies against the nominal configuration's (least squares).
 
-    ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K]
+    ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K] [--flutter-uncertainty thesis|twin]
 
 The article in air instead (``rig.campaign.flutter_margin``): the p-method flutter of each draw, of
 the seven configurations, and the robust flutter margin over the modal delta (configuration 0,
-the thesis's measured U; repeated scalar and independent deltas), for the first instability and
-the wings' flutter (poles above 2 Hz); writes DIR/montecarlo_flutter.csv (per draw),
+the U of ``[uncertainty] flutter_margin_U`` or --flutter-uncertainty: "twin", the measured U and the
+twin's fit on the suspension modes, or "thesis", the measured U only; repeated scalar and
+independent deltas), for the first instability and the wings' flutter (poles above 2 Hz); writes
+DIR/flutter_uncertainty.csv (the U used), DIR/montecarlo_flutter.csv (per draw),
 DIR/montecarlo_flutter_summary.csv (fraction of draws stable at V m/s, flutter-speed percentiles,
 the margins), DIR/robust_flutter.csv (the margins against the configurations) and
 DIR/flutter_configurations.csv. The loop arguments (--controllers, --signal, --workers, ...) do not
@@ -59,6 +61,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plots", choices=("on", "off"), default="on")
     p.add_argument("--wind-tunnel", action="store_true", help="flutter of the draws in air and the robust flutter margin")
     p.add_argument("--speed", type=float, default=None, help="with --wind-tunnel: air speed at which stability is counted (m/s)")
+    p.add_argument("--flutter-uncertainty", choices=("thesis", "twin"), default=None,
+                   help="with --wind-tunnel: the margin's U (default the parameter file's [uncertainty] flutter_margin_U)")
     add_loop_arguments(p)
     return p
 
@@ -66,7 +70,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     prog = "ironbird montecarlo"
-    if args.wind_tunnel or args.speed is not None:
+    if args.wind_tunnel or args.speed is not None or args.flutter_uncertainty:
         return wind_tunnel(args, prog)
     spec = MonteCarloSpec(out=args.out, samples=args.samples, signal=args.signal, draw_seed=args.draw_seed,
                           duration_s=args.duration, seed=args.seed, hardware_seed=args.hardware_seed, workers=args.workers,
@@ -100,10 +104,10 @@ def wind_tunnel(args, prog: str) -> int:
     from rig.tables import markdown
 
     if not args.wind_tunnel or args.speed is None:
-        print(f"{prog}: --speed goes with --wind-tunnel, and --wind-tunnel needs --speed (m/s)", file=sys.stderr)
+        print(f"{prog}: --speed goes with --wind-tunnel (so does --flutter-uncertainty), and --wind-tunnel needs --speed (m/s)", file=sys.stderr)
         return 2
     spec = FlutterMonteCarloSpec(out=args.out, samples=args.samples, speed=args.speed, draw_seed=args.draw_seed,
-                                 parameters=args.parameters, configurations=args.configurations)
+                                 parameters=args.parameters, configurations=args.configurations, uncertainty=args.flutter_uncertainty)
     try:
         result = run_flutter_montecarlo(spec, progress=lambda text: print(text, flush=True))
     except ValueError as exc:

@@ -22,7 +22,6 @@ import numpy as np
 
 from rig.aero import dlm, gaf as gafs, panels, pk, rfa, spline, structure
 
-SUSPENSION = ("susp_x", "susp_y", "susp_z", "susp_roll", "susp_pitch", "susp_yaw")
 # The world's x points to the nose; the free stream runs nose to tail. panelaero's frame turns
 # half a revolution about z from the world's (x downstream, y to the right wing), origin at the
 # wing plane.
@@ -100,17 +99,15 @@ def grid(params, layout, aero: dict[str, float]) -> panels.PanelGrid:
 
 
 def mode_names(model, modes, chosen: np.ndarray) -> list[str]:
+    from rig.model.modal import RIGID_BODY_LIMIT_HZ, suspension_name
+
     table = {i: name for name, i in modes.table.items()}
-    susp = {name: model.joint(name).dofadr[0] for name in SUSPENSION}
-    m_diag = np.diag(modes.M)
     names = []
     for i in chosen:
         if i in table:
             names.append(table[i])
-        elif modes.frequencies_hz[i] < 2.0:  # below the elastic modes: a pendulum on the springs
-            phi = modes.shapes[:, i]
-            energy = {n: m_diag[d] * phi[d] ** 2 for n, d in susp.items()}
-            names.append(f"suspension_{max(energy, key=energy.get).removeprefix('susp_')}")
+        elif modes.frequencies_hz[i] < RIGID_BODY_LIMIT_HZ:  # below the elastic modes: a pendulum on the springs
+            names.append(suspension_name(model, modes.M, modes.shapes[:, i]))
         else:
             names.append(f"mode_{i + 1}")
     return names

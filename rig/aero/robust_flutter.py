@@ -14,11 +14,13 @@ mode's damping ratio, as the LFT does (its damping channel scales 2 z_k w_k by 1
 LFT linearises (1 + U delta)^2 to 1 + 2 U delta; this module does not (no LFT is formed: the
 family is evaluated directly, so the linearisation buys nothing).
 
-Which modes carry a U: the table modes named in ``U`` (the thesis measured U on those six only).
-The six suspension modes and the modes above the table (``mode_13`` ...) stay nominal: the thesis
-gives no U for them, and what a sandbag does to the suspended article's pendulum modes is to move
-its mass, inertia and centre of gravity, which a frequency-only delta does not represent (the
-README's aero section shows what that costs).
+Which modes carry a U: the modes named in ``U`` (the rest stay nominal). The caller chooses
+(``rig.campaign.flutter_margin``, ``[uncertainty] flutter_margin_U``): the thesis measured U on
+the six table modes only; the twin's rule adds the same definition fitted on its survey to the
+six suspension modes (``rig.analysis.mode_uncertainty.flutter_table``). A frequency-only delta is
+a partial description of what a sandbag does to the suspended article's pendulum modes: the bags
+also add mass and inertia under the same aerodynamic forces, which K -> S K S (M kept) does not
+represent (the README's aero section shows what that costs).
 
 Structures:
 

@@ -1,4 +1,5 @@
-"""The modal uncertainty of the rig-model delta family: U for every elastic mode below the sensor band.
+"""The modal uncertainty of the rig-model delta family: U for every elastic mode below the sensor band,
+and for the flutter margin the suspension's pendulum modes.
 
 The thesis measured U only for the six table modes (Callahan 2019, section 6: an ordinary least
 squares of each mode's frequency against the sandbags' added-mass moment tau, with
@@ -8,10 +9,17 @@ source): each elastic out-of-table mode of the nominal article below ``out_of_ta
 takes the thesis's own definition of U, fitted to the twin's modal survey of the seven
 configurations (the same moments and normalisation, ``rig.analysis.lft.uncertainty_coefficients``),
 each mode followed from configuration 0 by its mass-weighted MAC. The table modes keep the
-measured U; the suspension modes and the modes above the band are left as they are.
+measured U. ``rig_U`` (the control loops' family: ``ironbird robustness``, the rig check, the
+Monte Carlo) leaves the suspension modes and the modes above the band as they are.
+
+The flutter margin (``[uncertainty] flutter_margin_U``): ``"thesis"`` (the measured U on the six
+table modes only) or ``"twin"`` (those, and the same definition fitted on the twin's survey to
+the six suspension modes below ``RIGID_BODY_LIMIT_HZ``, which the flutter analysis retains; the
+bags' added mass and moment move these pendulum modes). Its suspension modes are named as the
+flutter analysis names them (``suspension_<dof>``, ``rig.model.modal.suspension_name``).
 
 Mode names are those of ``rig.analysis.modal_model.rig_model`` (``mode_<i>``: the nominal
-article's i-th mode in ascending frequency).
+article's i-th mode in ascending frequency) for ``rig_U``.
 """
 
 from __future__ import annotations
@@ -24,29 +32,46 @@ import numpy as np
 import scipy.optimize
 
 from rig.analysis import lft
-from rig.model.modal import RIGID_BODY_LIMIT_HZ, mac_matrix
+from rig.model.modal import RIGID_BODY_LIMIT_HZ, mac_matrix, suspension_name
 from rig.model.reference import CONFIG_IDS, MODE_NAMES
 from rig.paths import DEFAULT_PARAMETERS
 
 TRACK_HZ_FACTOR = 1.5  # a configuration's candidates for a tracked mode: elastic modes up to this times the band
+FLUTTER_RULES = ("thesis", "twin")
+SUSPENSION_SOURCE = "twin fit (suspension)"
 
 
 class UncertaintyParameterError(ValueError):
     """The parameter file's [uncertainty] table is missing or holds an unusable value."""
 
 
+def _table(parameters):
+    path = Path(DEFAULT_PARAMETERS if parameters is None else parameters)
+    return path, tomllib.loads(path.read_text()).get("uncertainty") or {}
+
+
 def max_hz(parameters=None) -> float:
     """``[uncertainty] out_of_table_max_hz`` of the parameter file (Hz), validated."""
-    path = Path(DEFAULT_PARAMETERS if parameters is None else parameters)
-    table = tomllib.loads(path.read_text()).get("uncertainty")
+    path, table = _table(parameters)
     where = f"{path}: [uncertainty] out_of_table_max_hz"
-    item = (table or {}).get("out_of_table_max_hz")
+    item = table.get("out_of_table_max_hz")
     if not isinstance(item, dict) or item.get("unit") != "Hz":
         raise UncertaintyParameterError(f"{where}: missing, or not a {{ value = ..., unit = \"Hz\" }} table")
     value = item.get("value")
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > RIGID_BODY_LIMIT_HZ:
         raise UncertaintyParameterError(f"{where}: value {value!r} must be a number above the suspension's {RIGID_BODY_LIMIT_HZ} Hz")
     return float(value)
+
+
+def flutter_rule(parameters=None) -> str:
+    """``[uncertainty] flutter_margin_U`` of the parameter file: one of ``FLUTTER_RULES``, validated."""
+    path, table = _table(parameters)
+    item = table.get("flutter_margin_U")
+    value = item.get("value") if isinstance(item, dict) else None
+    if value not in FLUTTER_RULES or not item.get("status") or not item.get("source"):
+        raise UncertaintyParameterError(f"{path}: [uncertainty] flutter_margin_U: {item!r}; need {{ value = one of "
+                                        f"{FLUTTER_RULES}, status = ..., source = ... }}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -79,10 +104,17 @@ def mass_mac(A: np.ndarray, B: np.ndarray, M: np.ndarray) -> np.ndarray:
     return mac_matrix((L.T @ A).T, (L.T @ B).T)
 
 
+def _follow(m0, rows: list[int], modes, cols: list[int]) -> np.ndarray:
+    """Hz of the modes among ``cols`` of ``modes`` matched one to one to the nominal ``m0``'s ``rows``
+    by mass-weighted MAC (on the nominal mass matrix; the configurations share the degrees of freedom)."""
+    mac = mass_mac(m0.shapes[:, rows], modes.shapes[:, cols], m0.M)
+    r, k = scipy.optimize.linear_sum_assignment(-mac)
+    return np.asarray(modes.frequencies_hz)[np.asarray(cols)[k[np.argsort(r)]]]
+
+
 def tracked_frequencies(surveyed: dict[int, Surveyed], band_hz: float) -> tuple[list[str], dict[int, np.ndarray]]:
     """(names, {config: Hz}) of the nominal article's elastic out-of-table modes below ``band_hz``,
-    each configuration's mode assigned by MAC (one to one, on the nominal mass matrix; the
-    configurations share the degrees of freedom)."""
+    each configuration's mode assigned by MAC."""
     if 0 not in surveyed:
         raise ValueError(f"tracking the out-of-table modes needs the nominal configuration 0 (have {sorted(surveyed)})")
     m0 = surveyed[0].modes
@@ -97,13 +129,38 @@ def tracked_frequencies(surveyed: dict[int, Surveyed], band_hz: float) -> tuple[
         if len(cols) < len(rows):
             raise ValueError(f"configuration {c}: {len(cols)} out-of-table modes below {TRACK_HZ_FACTOR * band_hz:g} Hz "
                              f"to follow the nominal's {len(rows)}")
-        mac = mass_mac(m0.shapes[:, rows], s.modes.shapes[:, cols], m0.M)
-        r, k = scipy.optimize.linear_sum_assignment(-mac)
-        freqs[c] = f[np.asarray(cols)[k[np.argsort(r)]]]
+        freqs[c] = _follow(m0, rows, s.modes, cols)
     return [f"mode_{i}" for i in rows], freqs
 
 
+def suspension_frequencies(surveyed: dict[int, Surveyed]) -> tuple[list[str], dict[int, np.ndarray]]:
+    """(names, {config: Hz}) of the nominal article's pendulum modes (below ``RIGID_BODY_LIMIT_HZ``),
+    named ``suspension_<dof>`` as the flutter analysis names them, each configuration's assigned by MAC."""
+    if 0 not in surveyed:
+        raise ValueError(f"tracking the suspension modes needs the nominal configuration 0 (have {sorted(surveyed)})")
+    m0 = surveyed[0].modes
+    rows = [i for i, f in enumerate(m0.frequencies_hz) if f < RIGID_BODY_LIMIT_HZ]
+    names = [suspension_name(surveyed[0].article.model, m0.M, m0.shapes[:, i]) for i in rows]
+    freqs = {}
+    for c, s in surveyed.items():
+        cols = [j for j, f in enumerate(s.modes.frequencies_hz) if f < RIGID_BODY_LIMIT_HZ]
+        if len(cols) != len(rows):
+            raise ValueError(f"configuration {c}: {len(cols)} modes below {RIGID_BODY_LIMIT_HZ} Hz against the nominal's {len(rows)}")
+        freqs[c] = _follow(m0, rows, s.modes, cols)
+    return names, freqs
+
+
 TABLE_HEADER = ("mode", "nominal_hz", "U", "U_source", "U_twin_fit", "twin_fit_r2")
+
+
+def table_rows(surveyed: dict[int, Surveyed]) -> list[tuple]:
+    """TABLE_HEADER rows of the six table modes: the measured U beside the twin's fit of it."""
+    moments = {c: s.moment_kg_m for c, s in surveyed.items()}
+    m0 = surveyed[0].modes
+    table = {c: [s.modes.frequencies_hz[s.modes.table[n]] for n in MODE_NAMES] for c, s in surveyed.items()}
+    measured = lft.measured_U(MODE_NAMES)
+    return [(r["name"], float(m0.frequencies_hz[m0.table[r["name"]]]), measured[r["name"]], "measured (Table A, thesis)", r["U"], r["r2"])
+            for r in lft.uncertainty_coefficients(moments, table)]
 
 
 def coefficient_table(surveyed: dict[int, Surveyed], band_hz: float) -> list[tuple]:
@@ -111,10 +168,7 @@ def coefficient_table(surveyed: dict[int, Surveyed], band_hz: float) -> list[tup
     twin's own fit (for the table modes the check of the rule: the twin's fit against the measured U)."""
     moments = {c: s.moment_kg_m for c, s in surveyed.items()}
     m0 = surveyed[0].modes
-    table = {c: [s.modes.frequencies_hz[s.modes.table[n]] for n in MODE_NAMES] for c, s in surveyed.items()}
-    measured = lft.measured_U(MODE_NAMES)
-    rows = [(r["name"], float(m0.frequencies_hz[m0.table[r["name"]]]), measured[r["name"]], "measured (Table A, thesis)", r["U"], r["r2"])
-            for r in lft.uncertainty_coefficients(moments, table)]
+    rows = table_rows(surveyed)
     names, freqs = tracked_frequencies(surveyed, band_hz)
     if names:
         rows += [(r["name"], float(m0.frequencies_hz[int(r["name"].split("_")[1])]), r["U"], "twin fit (out of table)", r["U"], r["r2"])
@@ -126,3 +180,24 @@ def rig_U(surveyed: dict[int, Surveyed], band_hz: float) -> dict[str, float]:
     """The rig-model family's U: the measured U on the table modes, the twin's fitted U on the
     elastic out-of-table modes below ``band_hz`` (names as in ``modal_model.rig_model``)."""
     return {r[0]: r[2] for r in coefficient_table(surveyed, band_hz)}
+
+
+def suspension_table(surveyed: dict[int, Surveyed]) -> list[tuple]:
+    """TABLE_HEADER rows of the suspension modes: the thesis's definition fitted on the twin's survey."""
+    moments = {c: s.moment_kg_m for c, s in surveyed.items()}
+    names, freqs = suspension_frequencies(surveyed)
+    return [(r["name"], float(freqs[0][k]), r["U"], SUSPENSION_SOURCE, r["U"], r["r2"])
+            for k, r in enumerate(lft.uncertainty_coefficients(moments, freqs, names=names))]
+
+
+def flutter_table(surveyed: dict[int, Surveyed], rule: str) -> list[tuple]:
+    """TABLE_HEADER rows of the flutter margin's U under ``rule`` (``FLUTTER_RULES``): the six table
+    modes' measured U ("thesis"), and the suspension modes' twin fit besides ("twin")."""
+    if rule not in FLUTTER_RULES:
+        raise UncertaintyParameterError(f"flutter margin U rule {rule!r}: expected one of {FLUTTER_RULES}")
+    return table_rows(surveyed) + (suspension_table(surveyed) if rule == "twin" else [])
+
+
+def flutter_U(rows: list[tuple]) -> dict[str, float]:
+    """{mode name: U} of ``flutter_table`` rows (the names of ``rig.aero.ironbird.modal_basis``)."""
+    return {r[0]: r[2] for r in rows}

@@ -2,7 +2,10 @@
 (``ironbird montecarlo --wind-tunnel``).
 
 The margin (``rig.aero.robust_flutter``) is computed on the nominal article (configuration 0, the
-thesis's nominal: no sandbags) with the thesis's measured U on the six table modes, for two
+thesis's nominal: no sandbags) with the U of ``[uncertainty] flutter_margin_U``
+(``rig.analysis.mode_uncertainty.flutter_table``: "twin", the thesis's measured U on the six table
+modes and the same definition fitted on the twin's survey to the six suspension modes; or
+"thesis", the table modes only), written to flutter_uncertainty.csv, for two
 instabilities: ``first`` (every pole: the suspended article's first instability, what the
 virtual wind tunnel meets) and ``wing`` (poles above 2 Hz: the wings' torsion-bending flutter).
 Each configuration and each draw gets the p-method on its own model (``rfa.p_sweep``, the
@@ -20,6 +23,7 @@ import numpy as np
 
 from rig.aero import robust_flutter as rf
 from rig.aero.rfa import p_sweep
+from rig.analysis.mode_uncertainty import FLUTTER_RULES, TABLE_HEADER
 from rig.tables import write_csv
 
 INSTABILITIES = {"first": None, "wing": rf.WING_BAND_HZ}
@@ -28,7 +32,7 @@ CONFIG_HEADER = ("config", "instability", "flutter_speed_m_s", "flutter_frequenc
                  "family_flutter_speed_m_s")
 DRAW_HEADER = ("draw", "left_mass_kg", "left_span_m", "left_chord_fraction", "right_mass_kg", "right_span_m", "right_chord_fraction",
                "instability", "flutter_speed_m_s", "flutter_frequency_hz", "critical_mode", "stable_at_speed")
-ROBUST_HEADER = ("instability", "structure", "bound", "nominal_speed_m_s", "nominal_frequency_hz", "robust_speed_m_s",
+ROBUST_HEADER = ("instability", "uncertainty", "structure", "bound", "nominal_speed_m_s", "nominal_frequency_hz", "robust_speed_m_s",
                  "robust_frequency_hz", "delta", "lowest_configuration", "lowest_configuration_speed_m_s",
                  "robust_below_lowest_pct", "at_or_below_every_configuration", "within_10pct_of_lowest",
                  "fraction_draws_below_robust")
@@ -46,7 +50,8 @@ class FlutterMonteCarloSpec:
     """``samples`` draws (``draw_seed``); stability judged at ``speed`` (m/s); files under ``out``.
     ``config_ids``: the real configurations checked; ``structures`` of the robust margin;
     ``parameters``/``configurations`` files (default the model's); ``speeds`` the scan grid (m/s,
-    default the [aero] table's)."""
+    default the [aero] table's); ``uncertainty`` the margin's U rule (``mode_uncertainty.FLUTTER_RULES``,
+    default the parameter file's ``[uncertainty] flutter_margin_U``)."""
 
     out: Path
     samples: int
@@ -57,6 +62,7 @@ class FlutterMonteCarloSpec:
     parameters: Path | None = None
     configurations: Path | None = None
     speeds: np.ndarray | None = None
+    uncertainty: str | None = None
 
 
 @dataclass
@@ -66,6 +72,7 @@ class FlutterMonteCarloResult:
     draws: list[tuple]  # DRAW_HEADER
     robust: dict  # {(instability, structure): RobustFlutter}
     robust_rows: list[list]  # ROBUST_HEADER
+    uncertainty: list[tuple]  # mode_uncertainty.TABLE_HEADER: the margin's U
     summary: list[list]  # SUMMARY_HEADER
     files: list[Path]
 
@@ -88,13 +95,15 @@ def _check(spec: FlutterMonteCarloSpec, speeds: np.ndarray) -> None:
     if int(spec.samples) != spec.samples or spec.samples < 1:
         raise FlutterMonteCarloError(f"--samples {spec.samples!r}: expected a positive integer")
     bad = [c for c in spec.config_ids if c not in CONFIG_IDS] + [s for s in spec.structures if s not in rf.STRUCTURES]
+    if spec.uncertainty not in (None, *FLUTTER_RULES):
+        raise FlutterMonteCarloError(f"uncertainty {spec.uncertainty!r}: expected one of {FLUTTER_RULES}")
     if bad or 0 not in spec.config_ids:
         raise FlutterMonteCarloError(f"configurations {spec.config_ids} / structures {spec.structures}: unknown {bad}, "
                                      "or configuration 0 (the margin's nominal) missing")
 
 
 def fitted_delta(nominal, basis, U) -> float:
-    """The delta that best explains ``basis``'s table-mode frequencies against ``nominal``'s (least
+    """The delta that best explains ``basis``'s frequencies of the uncertain modes against ``nominal``'s (least
     squares, ``rig.analysis.robustness.fitted_delta``): where the frequency-only family puts a configuration."""
     from rig.analysis.robustness import fitted_delta as fit
 
@@ -115,11 +124,11 @@ def _percentile_rank(values: np.ndarray, v: float) -> float | str:
 
 def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> FlutterMonteCarloResult:
     """The robust margins, the configurations' and the draws' flutter; writes flutter_configurations.csv,
-    robust_flutter.csv, montecarlo_flutter.csv (per draw and instability) and
-    montecarlo_flutter_summary.csv under ``spec.out``."""
+    robust_flutter.csv, flutter_uncertainty.csv (the margin's U), montecarlo_flutter.csv (per draw and
+    instability) and montecarlo_flutter_summary.csv under ``spec.out``."""
     import rig
     from rig.aero import ironbird
-    from rig.analysis.lft import measured_U
+    from rig.analysis import mode_uncertainty
     from rig.model import params as pm
     from rig.model.configurations import random_configurations
 
@@ -128,11 +137,13 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
     speeds = (np.linspace(aero["speed_min"], aero["speed_max"], int(aero["speed_count"])) if spec.speeds is None
               else np.asarray(spec.speeds, dtype=float))
     _check(spec, speeds)
+    rule = spec.uncertainty or mode_uncertainty.flutter_rule(prm.source)
     setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds, spec.configurations)
     draws = random_configurations(setup.configs, prm, spec.samples, spec.draw_seed)
     say = progress or (lambda text: None)
 
-    U = measured_U()
+    u_rows = mode_uncertainty.flutter_table(mode_uncertainty.survey(spec.parameters, spec.configurations), rule)
+    U = mode_uncertainty.flutter_U(u_rows)
     cfg_rows, robust, family = [], {}, {}
     for cid in sorted(spec.config_ids):  # 0 first: the family's nominal
         basis, _, fit = setup.aeroelastic(rig.build_article(prm, setup.configuration(cid)))
@@ -165,7 +176,7 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
             r = robust[(name, s)]
             lv = cfg_v.get(low, math.nan)
             delta = r.delta if isinstance(r.delta, float) else " ".join(f"{d:g}" for d in r.delta)
-            robust_rows.append([name, s, r.bound, r.nominal_speed, r.nominal_frequency_hz, r.robust_speed, r.robust_frequency_hz, delta,
+            robust_rows.append([name, rule, s, r.bound, r.nominal_speed, r.nominal_frequency_hz, r.robust_speed, r.robust_frequency_hz, delta,
                                 low, lv, 100 * (lv - r.robust_speed) / lv, bool(all(r.robust_speed <= v for v in cfg_v.values())),
                                 bool(abs(r.robust_speed - lv) <= 0.1 * lv), _percentile_rank(found, r.robust_speed)])
         stable = [r[11] for r in draw_rows if r[7] == name]
@@ -176,5 +187,6 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
     out = Path(spec.out)
     files = [write_csv(out / name, header, _blank_nan(rows)) for name, header, rows in (
         ("flutter_configurations.csv", CONFIG_HEADER, cfg_rows), ("robust_flutter.csv", ROBUST_HEADER, robust_rows),
+        ("flutter_uncertainty.csv", TABLE_HEADER, u_rows),
         ("montecarlo_flutter.csv", DRAW_HEADER, draw_rows), ("montecarlo_flutter_summary.csv", SUMMARY_HEADER, summary))]
-    return FlutterMonteCarloResult(spec, cfg_rows, draw_rows, robust, robust_rows, summary, files)
+    return FlutterMonteCarloResult(spec, cfg_rows, draw_rows, robust, robust_rows, u_rows, summary, files)

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 import scipy.linalg
 
-from rig.model.article import ACCEL_SITES, ACCELEROMETERS, SIDES
+from rig.model.article import ACCEL_SITES, ACCELEROMETERS, SIDES, SUSPENSION_JOINTS
 from rig.model.reference import MODE_NAMES
 
 RIGID_BODY_LIMIT_HZ = 2.0  # suspension modes lie below this; the first elastic mode above 4 Hz
@@ -98,6 +98,13 @@ def describe(model: mujoco.MjModel, qpos: np.ndarray, K: np.ndarray, shape: np.n
         torsion_fraction=wing_t / (wing_b + wing_t) if wing_b + wing_t > 0 else 0.0,
         symmetry=symmetry, bending_sign_changes=changes,
     )
+
+
+def suspension_name(model: mujoco.MjModel, M: np.ndarray, shape: np.ndarray) -> str:
+    """``suspension_<dof>`` of a pendulum mode: the suspension joint (``SUSPENSION_JOINTS``) whose
+    diagonal mass carries most of the mode's kinetic energy; ``shape`` (nv,), ``M`` (nv, nv)."""
+    energy = {n: M[d, d] * shape[d] ** 2 for n in SUSPENSION_JOINTS for d in [model.joint(n).dofadr[0]]}
+    return f"suspension_{max(energy, key=energy.get).removeprefix('susp_')}"
 
 
 class ClassificationError(RuntimeError):

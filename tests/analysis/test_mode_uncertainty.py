@@ -67,3 +67,51 @@ def test_missing_uncertainty_table_is_refused_naming_the_file(tmp_path):
     p.write_text('[uncertainty]\nout_of_table_max_hz = { value = 1.0, unit = "Hz", status = "derived" }\n')
     with pytest.raises(mu.UncertaintyParameterError, match="above the suspension"):
         mu.max_hz(p)
+
+
+def test_suspension_modes_take_the_thesis_definition_fitted_on_the_twin(surveyed):
+    """The flutter margin's rule: the six pendulum modes, named as the flutter analysis names them, each
+    with the OLS slope against tau (delta = tau / tau_max); the signs are the physics of bags on springs."""
+    rows = {r[0]: r for r in mu.suspension_table(surveyed)}
+    assert set(rows) == {f"suspension_{d}" for d in ("x", "y", "z", "roll", "pitch", "yaw")}
+    U = {n: r[2] for n, r in rows.items()}
+    r2 = {n: r[5] for n, r in rows.items()}
+    # Added mass under the same springs lowers heave and sway; added roll inertia (m y^2) lowers roll most.
+    assert U["suspension_z"] < -0.01 and U["suspension_y"] < -0.01 and U["suspension_roll"] < 2 * U["suspension_z"]
+    # The fore-aft mode is a gravity pendulum: its frequency does not depend on the mass it carries.
+    assert abs(U["suspension_x"]) < 0.005
+    # tau tracks the bags' total mass over the seven configurations, so the fit is good except for yaw,
+    # which moves with where along the chord the bags sit (m x^2), not with their moment.
+    assert min(v for n, v in r2.items() if n != "suspension_yaw") > 0.95 and r2["suspension_yaw"] < 0.6
+
+
+def test_suspension_fit_puts_each_configurations_pendulum_modes_where_the_survey_has_them(surveyed):
+    """The family as the margin uses it (configuration 0's frequencies times 1 + U delta) at
+    delta = tau / tau_max puts every configuration's suspension modes within 1.1 % of the survey;
+    held nominal (the thesis-only U) they are off by up to 8.8 % (roll)."""
+    names, freqs = mu.suspension_frequencies(surveyed)
+    rows = mu.suspension_table(surveyed)
+    assert [r[0] for r in rows] == names and np.allclose([r[1] for r in rows], freqs[0])
+    u = np.array([r[2] for r in rows])
+    tau_max = max(s.moment_kg_m for s in surveyed.values())
+    family = np.array([freqs[0] * (1 + u * s.moment_kg_m / tau_max) / freqs[c] - 1 for c, s in surveyed.items()])
+    held = np.array([freqs[0] / freqs[c] - 1 for c in surveyed])
+    assert np.max(np.abs(family)) < 0.011 and np.max(np.abs(held)) > 0.08
+
+
+def test_flutter_rule_is_read_from_the_parameter_file_and_thesis_keeps_the_table_modes_only(surveyed, tmp_path):
+    assert mu.flutter_rule() == "twin"
+    thesis = mu.flutter_U(mu.flutter_table(surveyed, "thesis"))
+    assert thesis == lft.measured_U(MODE_NAMES)
+    twin = mu.flutter_U(mu.flutter_table(surveyed, "twin"))
+    assert set(twin) - set(thesis) == {r[0] for r in mu.suspension_table(surveyed)}
+    assert not set(twin) & set(mu.rig_U(surveyed, mu.max_hz())) - set(MODE_NAMES)  # the loops' family keeps its own
+    p = tmp_path / "parameters.toml"
+    p.write_text('[uncertainty]\nflutter_margin_U = { value = "both", status = "derived", source = "x" }\n')
+    with pytest.raises(mu.UncertaintyParameterError, match=r"parameters.toml: \[uncertainty\] flutter_margin_U"):
+        mu.flutter_rule(p)
+    p.write_text('[uncertainty]\nflutter_margin_U = { value = "twin" }\n')
+    with pytest.raises(mu.UncertaintyParameterError, match="status"):
+        mu.flutter_rule(p)
+    with pytest.raises(mu.UncertaintyParameterError, match="'both'"):
+        mu.flutter_table(surveyed, "both")

@@ -18,6 +18,7 @@ def read(path):
     (["--samples", "2", "--wind-tunnel"], "needs --speed"),
     (["--samples", "2", "--wind-tunnel", "--speed", "500"], "--speed 500.0 m/s"),
     (["--samples", "2", "--wind-tunnel", "--speed", "nan"], "--speed nan m/s"),
+    (["--samples", "2", "--flutter-uncertainty", "twin"], "--speed goes with --wind-tunnel"),
 ])
 def test_wind_tunnel_montecarlo_refuses_bad_input_before_any_work(tmp_path, capsys, argv, needle):
     from rig.experiments import montecarlo
@@ -53,6 +54,32 @@ def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, confi
         low = min(cfg[("0", name)], cfg[("3", name)])
         assert r["at_or_below_every_configuration"] == str(float(r["robust_speed_m_s"]) <= low)
     assert res.robust[("wing", "repeated")].delta == 1.0  # every measured U is negative: the heavy side
+    # The margin's U is the parameter file's rule, written beside it.
+    from rig.analysis import mode_uncertainty as mu
+
+    used = {r["mode"]: float(r["U"]) for r in read(tmp_path / "flutter_uncertainty.csv")}
+    assert used == pytest.approx(mu.flutter_U(res.uncertainty), rel=1e-4) and "suspension_z" in used
+    assert all(r["uncertainty"] == mu.flutter_rule() for r in robust.values())
+    assert set(res.robust[("first", "repeated")].modes) == set(used)
+
+
+def test_suspension_U_lowers_the_pendulum_margin_and_leaves_the_wing_flutter(tmp_path):
+    """The twin's U on the suspension modes (heave's above all) moves the first instability's worst
+    case down by more than 3 %; the wings' flutter does not see the pendulum modes' frequencies."""
+    rows = {}
+    for rule in ("thesis", "twin"):
+        spec = fm.FlutterMonteCarloSpec(out=tmp_path / rule, samples=1, speed=30.0, config_ids=(0,), structures=("repeated",),
+                                        uncertainty=rule)
+        rows[rule] = {r["instability"]: r for r in read(fm.run_flutter_montecarlo(spec).files[1])}
+    speed = {(k, i): float(r[i]["robust_speed_m_s"]) for k, r in rows.items() for i in fm.INSTABILITIES}
+    assert speed[("twin", "first")] < 0.97 * speed[("thesis", "first")]
+    assert speed[("twin", "wing")] == pytest.approx(speed[("thesis", "wing")], rel=0.005)
+
+
+def test_unknown_uncertainty_rule_is_refused_before_any_work(tmp_path):
+    with pytest.raises(fm.FlutterMonteCarloError, match="uncertainty 'both'"):
+        fm.run_flutter_montecarlo(fm.FlutterMonteCarloSpec(out=tmp_path / "x", samples=1, speed=30.0, uncertainty="both"))
+    assert not (tmp_path / "x").exists()
 
 
 @pytest.fixture(scope="module")
