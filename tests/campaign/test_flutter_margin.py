@@ -63,17 +63,20 @@ def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, confi
     assert set(res.robust[("first", "repeated")].modes) == set(used)
 
 
-def test_suspension_U_lowers_the_pendulum_margin_and_leaves_the_wing_flutter(tmp_path):
+def test_suspension_U_brings_the_pendulum_margin_to_configuration_3_and_leaves_the_wing_flutter(tmp_path):
     """The twin's U on the suspension modes (heave's above all) moves the first instability's worst
-    case down by more than 3 %; the wings' flutter does not see the pendulum modes' frequencies."""
+    case from over 3 % above configuration 3's flutter speed to within 1 % of it; the wings' flutter
+    does not see the pendulum modes' frequencies."""
     rows = {}
     for rule in ("thesis", "twin"):
-        spec = fm.FlutterMonteCarloSpec(out=tmp_path / rule, samples=1, speed=30.0, config_ids=(0,), structures=("repeated",),
+        spec = fm.FlutterMonteCarloSpec(out=tmp_path / rule, samples=1, speed=30.0, config_ids=(0, 3), structures=("repeated",),
                                         uncertainty=rule)
         rows[rule] = {r["instability"]: r for r in read(fm.run_flutter_montecarlo(spec).files[1])}
-    speed = {(k, i): float(r[i]["robust_speed_m_s"]) for k, r in rows.items() for i in fm.INSTABILITIES}
-    assert speed[("twin", "first")] < 0.97 * speed[("thesis", "first")]
-    assert speed[("twin", "wing")] == pytest.approx(speed[("thesis", "wing")], rel=0.005)
+    below = {k: float(r["first"]["robust_below_lowest_pct"]) for k, r in rows.items()}
+    assert all(r["first"]["lowest_configuration"] == "3" for r in rows.values())
+    assert below["thesis"] < -3 and abs(below["twin"]) < 1
+    assert float(rows["twin"]["first"]["robust_speed_m_s"]) < 0.97 * float(rows["thesis"]["first"]["robust_speed_m_s"])
+    assert float(rows["twin"]["wing"]["robust_speed_m_s"]) == pytest.approx(float(rows["thesis"]["wing"]["robust_speed_m_s"]), rel=0.005)
 
 
 def test_unknown_uncertainty_rule_is_refused_before_any_work(tmp_path):
@@ -102,7 +105,8 @@ def test_independent_deltas_bound_the_wing_flutter_of_every_configuration(seven)
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="README, the article in air: a frequency-only delta on the symmetric nominal "
-                   "cannot reach configuration 3's asymmetric coupling (wing) nor the sandbags' inertia on the pendulum (first)")
+                   "cannot reach configuration 3's asymmetric coupling (wing); configuration 3's pendulum flutter lies "
+                   "0.2-0.3 % below the family's at delta = 1 (first, the twin's suspension U)")
 @pytest.mark.parametrize("key", [("wing", "repeated"), ("first", "repeated"), ("first", "independent")])
 def test_robust_margin_at_or_below_every_configuration(seven, key):
     assert seven[key]["at_or_below_every_configuration"] == "True"
