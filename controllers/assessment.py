@@ -2,7 +2,10 @@
 
 Each design is analysed twice (``robustness.csv``, ``evaluated_on``): on its reduced design model in
 continuous time (the thesis's analysis) and on the rig's full linear model in its sampled loop;
-multiplicative, modal-delta (with where each margin ends), exact mu and disk margins. The rig check
+multiplicative, modal-delta (with where each margin ends), exact mu and disk margins. A third set of
+rows (``evaluated_on`` = rig-bags, ``family`` = the configuration) sweeps each configuration's sandbags
+onto the nominal article (``rig.analysis.bag_family``: mass and inertia, the modes re-solved) in the
+same sampled loop: robust stability only, where it ends. The rig check
 predicts each configuration's closed-loop stability from the nominal analysis and compares it with
 the configuration's own sampled loop and a closed-loop run (``rig_check.csv``, ``robustness.md``).
 """
@@ -15,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from rig.analysis import lft, mode_uncertainty, robustness, sampled_robustness
+from rig.analysis import bag_family, lft, mode_uncertainty, robustness, sampled_robustness
 from rig.controllers import suite
 from rig.io import atomic_write_text
 from rig.model.reference import CONFIG_IDS, MODE_NAMES
@@ -23,12 +26,15 @@ from rig.tables import markdown, write_csv
 
 HEADER = ("controller", "rs_mult_pct", "rp_mult_pct", "rs_modal_pct", "rp_modal_pct", "evaluated_on", "mu_margin_pct",
           "delta_minus", "delta_plus", "dm_input", "dgm_input_db", "dpm_input_deg", "dm_output", "dgm_output_db", "dpm_output_deg",
-          "rs_modal_limit", "rs_modal_hz", "rs_modal_mode", "rp_modal_limit", "rp_modal_hz", "rp_modal_mode")
+          "rs_modal_limit", "rs_modal_hz", "rs_modal_mode", "rp_modal_limit", "rp_modal_hz", "rp_modal_mode", "family",
+          "family_delta_max")
+MODAL_FAMILY = "modal delta"  # the ``family`` of the design and rig rows: the thesis's U, frequencies only
+BAG_HEADER = ("controller",) + tuple(f"cfg{c}" for c in CONFIG_IDS[1:])
 CHECK_HEADER = ("controller", "config", "delta_fit", "predicted_stable", "rig_linear_stable", "rig_loop_spectral_radius",
                 "rig_loop_worst_hz", "rig_run_status", "rig_run_growth", "rig_stable", "predicted_least_damped_hz",
                 "predicted_least_damping", "rig_least_damped_hz", "rig_least_damping")
 
-SHOWN = HEADER[:9] + HEADER[15:]
+SHOWN = HEADER[:9] + HEADER[15:21]
 
 
 def _failure_columns(f) -> tuple:
@@ -52,8 +58,28 @@ def analyse(design, plant, evaluated_on: str, U: dict[str, float] | None = None)
     dm = robustness.disk_margins(P, design.K)
     row = (design.name, rs, rp, 100 * mg.rs.delta, 100 * mg.rp.delta, evaluated_on, mu, -mg.rs_minus.delta, mg.rs_plus.delta,
            dm["dm_input"], dm["dgm_input_db"], dm["dpm_input_deg"], dm["dm_output"], dm["dgm_output_db"], dm["dpm_output_deg"],
-           *_failure_columns(mg.rs), *_failure_columns(mg.rp))
+           *_failure_columns(mg.rs), *_failure_columns(mg.rp), MODAL_FAMILY, "")
     return row, mg
+
+
+def bag_rows(design, families: dict) -> list[tuple]:
+    """The rig-bags rows of ``design``: per configuration's sandbag family (``bag_family.families``) the
+    first delta (fraction of the configuration's bag masses) where the sampled loop goes unstable, or
+    the family's end; the margins that belong to the nominal plant are left empty."""
+    dc, rows = design.discrete(), []
+    for c, fam in families.items():
+        f = bag_family.stability_sweep(fam, dc)
+        rows.append((design.name, "", "", 100 * f.delta, "", "rig-bags", "", "", f.delta, *[""] * 6,
+                     *_failure_columns(f), "not evaluated", "", "", f"cfg{c} bags", fam.delta_max))
+    return rows
+
+
+def bag_table(rows: list[tuple]) -> str:
+    """Markdown: per controller and configuration, where its sandbag family ends (percent of the bags)."""
+    cell = {(r[0], r[21]): (f"instability at {r[3]:.1f} % ({r[16]} Hz, {r[17]})" if r[15] == sampled_robustness.INSTABILITY
+                            else f"{r[15]} at {r[3]:.1f} %") for r in rows if r[5] == "rig-bags"}
+    names = list(dict.fromkeys(r[0] for r in rows if r[5] == "rig-bags"))
+    return markdown(BAG_HEADER, [(n, *[cell.get((n, f"{h} bags"), "") for h in BAG_HEADER[1:]]) for n in names])
 
 
 def rig_check(designs, margins, nominal_full, surveyed: dict, U: dict[str, float], seconds: float = 8.0,
@@ -102,7 +128,11 @@ class Assessment:
     matrix: str = ""  # the confusion matrix, Markdown
 
     def table(self) -> str:
-        return markdown(SHOWN, [r[:9] + r[15:] for r in self.rows], digits=1)
+        """The design and rig rows (``bag_table``: the rig-bags rows)."""
+        return markdown(SHOWN, [r[:9] + r[15:21] for r in self.rows if r[5] != "rig-bags"], digits=1)
+
+    def bags(self) -> str:
+        return bag_table(self.rows)
 
 
 def assess_suite(model, full, names, out: Path, *, source: str, check: bool = True, rig_seconds: float = 8.0, seed: int = 0,
@@ -117,6 +147,7 @@ def assess_suite(model, full, names, out: Path, *, source: str, check: bool = Tr
     surveyed = mode_uncertainty.survey(parameters, configurations_file)
     coefficients = mode_uncertainty.coefficient_table(surveyed, mode_uncertainty.max_hz(parameters))
     U_rig = {r[0]: r[2] for r in coefficients}
+    families = bag_family.families(surveyed, parameters)
     rows, designs, margins, mus = [], [], {}, {}
     for name in tqdm([n for n in names if n in made], desc="robustness", unit="controller"):
         d = made[name]
@@ -124,6 +155,7 @@ def assess_suite(model, full, names, out: Path, *, source: str, check: bool = Tr
         rows.append(analyse(d, d.model, "design")[0])
         row, margins[name] = analyse(d, full, "rig", U_rig)
         rows.append(row)
+        rows.extend(bag_rows(d, families))
         mus[name] = robustness.mu_repeated_real(d.model, d.K, lft.measured_U(d.model.names))
     write_csv(out / "robustness.csv", HEADER, rows)
     write_csv(out / "modal_uncertainty.csv", mode_uncertainty.TABLE_HEADER, coefficients)
@@ -142,7 +174,14 @@ def assess_suite(model, full, names, out: Path, *, source: str, check: bool = Tr
           + "\n## The rig family's modal uncertainty\n\nU per unit delta (delta = tau / tau_max, the thesis's "
           "normalisation). `U_twin_fit`: the thesis's regression on the twin's survey of the seven configurations "
           "(on the table modes, its check against the measured U).\n\n"
-          + markdown(mode_uncertainty.TABLE_HEADER, coefficients, digits=4))
+          + markdown(mode_uncertainty.TABLE_HEADER, coefficients, digits=4)
+          + "\n## The sandbag families\n\nEach configuration's sandbags put on the nominal article at delta times "
+          "their mass (mass and inertia at their places, the bags' weight's stiffness, the modes re-solved, the modal "
+          "dampers re-tuned as the builder does; about the nominal equilibrium): delta = 1 is the configuration. Swept "
+          "in the rig's sampled loop from 0 to delta_max (the configurations' largest added-mass moment, "
+          "`[uncertainty] bag_family_max_moment`): where the loop goes unstable, or `sweep limit` at delta_max. "
+          "`robustness.csv` rows `evaluated_on` = rig-bags, `family` the configuration, `rs_modal_pct` = 100 delta.\n\n"
+          + bag_table(rows))
     if plots and mus:
         from rig.controllers.plots import plot_mu
 

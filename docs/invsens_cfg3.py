@@ -53,3 +53,17 @@ family = m | {"mode_12": m["torsion_1_sym"], "mode_13": m["torsion_1_asym"], "mo
               "mode_15": m["bending_2_asym"], "mode_16": m["torsion_1_sym"]}
 for name, U in (("twin U", twin), ("family U", family)):
     print(name, {n: round(u, 4) for n, u in U.items() if n not in MODE_NAMES}, sr.sampled_sweep(full0, dc, U, performance=False).rs_plus)
+
+# The sandbag family (rig.analysis.bag_family): configuration 3's bags on the nominal article at
+# delta times their mass, the modes re-solved (shapes and frequencies move together).
+from rig.analysis import bag_family as bf  # noqa: E402
+
+fam = bf.families(s)[3]
+for delta in (0.0, 0.25, 0.5, 0.52, 0.53, 0.75, 1.0):
+    print(f"configuration 3's bags x {delta}", radius(fam.member(delta)))
+import scipy.linalg  # noqa: E402
+
+_, Phi = scipy.linalg.eigh(fam.K0 + fam.dK, fam.M0 + fam.dM)  # the member's shapes at delta = 1
+print("configuration 3's bags x 1 with the nominal article's damping (modal dampers not re-tuned)",
+      radius(replace(fam.member(1.0), damping_matrix=Phi.T @ s[0].modes.C @ Phi)))
+print("sweep", bf.stability_sweep(fam, dc))

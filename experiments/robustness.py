@@ -12,7 +12,12 @@ article in the rig's sampled loop: held input, 0.25 ms delay, amplifier, ADXL203
 rp_modal_pct,evaluated_on,mu_margin_pct,delta_minus,delta_plus, disk margins at the plant input and
 output (dB, deg), and for the modal margins where each fails: rs_modal_limit / rp_modal_limit
 (``instability``, ``performance`` or ``sweep limit``: the family ends there, a bound rather than a
-found margin), rs_modal_hz / rp_modal_hz and rs_modal_mode / rp_modal_mode. DIR/modal_uncertainty.csv:
+found margin), rs_modal_hz / rp_modal_hz and rs_modal_mode / rp_modal_mode, family ("modal delta").
+And per controller six rows ``evaluated_on`` = rig-bags, family = "cfg<c> bags": configuration c's
+sandbags on the nominal article at delta times their mass, the modes re-solved
+(``rig.analysis.bag_family``), swept in the same sampled loop from 0 to family_delta_max;
+rs_modal_pct = 100 delta of the first instability (rs_modal_limit, rs_modal_hz, rs_modal_mode) or of the
+sweep's end (``sweep limit``); the nominal plant's margins left empty. DIR/modal_uncertainty.csv:
 the rig family's U per mode (mode,nominal_hz,U,U_source,U_twin_fit,twin_fit_r2: the measured U on the
 table modes, the twin's own fit on the out-of-table modes below the sensor band). DIR/robustness.md
 (with the confusion matrix of prediction against rig), DIR/mu.png and, with the rig check (default
@@ -68,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     if result.matrix:
         print(result.matrix)
     print(result.table())
+    print(result.bags())
     print(f"wrote robustness.csv to {args.out}")
     return 1 if result.failed else 0
 

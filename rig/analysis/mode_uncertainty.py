@@ -35,18 +35,25 @@ class UncertaintyParameterError(ValueError):
     """The parameter file's [uncertainty] table is missing or holds an unusable value."""
 
 
-def max_hz(parameters=None) -> float:
-    """``[uncertainty] out_of_table_max_hz`` of the parameter file (Hz), validated."""
+def uncertainty_entry(name: str, unit: str, valid, requirement: str, parameters=None) -> float:
+    """``[uncertainty] name`` of the parameter file, a {{ value, unit }} table in ``unit``, with
+    ``valid(value)`` true (else the error says ``requirement``)."""
     path = Path(DEFAULT_PARAMETERS if parameters is None else parameters)
     table = tomllib.loads(path.read_text()).get("uncertainty")
-    where = f"{path}: [uncertainty] out_of_table_max_hz"
-    item = (table or {}).get("out_of_table_max_hz")
-    if not isinstance(item, dict) or item.get("unit") != "Hz":
-        raise UncertaintyParameterError(f"{where}: missing, or not a {{ value = ..., unit = \"Hz\" }} table")
+    where = f"{path}: [uncertainty] {name}"
+    item = (table or {}).get(name)
+    if not isinstance(item, dict) or item.get("unit") != unit:
+        raise UncertaintyParameterError(f"{where}: missing, or not a {{ value = ..., unit = \"{unit}\" }} table")
     value = item.get("value")
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > RIGID_BODY_LIMIT_HZ:
-        raise UncertaintyParameterError(f"{where}: value {value!r} must be a number above the suspension's {RIGID_BODY_LIMIT_HZ} Hz")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not valid(value):
+        raise UncertaintyParameterError(f"{where}: value {value!r} must be {requirement}")
     return float(value)
+
+
+def max_hz(parameters=None) -> float:
+    """``[uncertainty] out_of_table_max_hz`` of the parameter file (Hz), validated."""
+    return uncertainty_entry("out_of_table_max_hz", "Hz", lambda v: v > RIGID_BODY_LIMIT_HZ,
+                             f"a number above the suspension's {RIGID_BODY_LIMIT_HZ} Hz", parameters)
 
 
 @dataclass(frozen=True)

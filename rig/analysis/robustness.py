@@ -194,26 +194,38 @@ def rig_loop_A(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S, 
     return rig_loop(plant, controller, delay_s, **loop).A
 
 
+def delay_split(delay_s: float, dt: float) -> tuple[int, float]:
+    """(whole samples, the remaining fraction in s) of a computational delay ``delay_s``."""
+    if not (np.isfinite(delay_s) and delay_s >= 0):
+        raise ValueError(f"computational delay {delay_s!r} s: must be a finite, non-negative time")
+    n_whole = int(np.floor(delay_s / dt + 1e-9))
+    return n_whole, max(0.0, delay_s - n_whole * dt)
+
+
+def held_plant(plant: ModalModel, dt: float, delay_s: float = COMPUTE_DELAY_S) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``held_input_split`` of the plant's control channels for ``rig_loop``: independent of the
+    controller, so a caller closing several controllers on one plant computes it once."""
+    return held_input_split(plant.ss(CONTROL_INPUTS), dt, delay_split(delay_s, dt)[1])
+
+
 def rig_loop(plant: ModalModel, controller, delay_s: float = COMPUTE_DELAY_S,
              sensor_bandwidth_hz: float | None = None,
-             amplifier_bandwidth_hz: float | None = AMPLIFIER_BANDWIDTH_HZ) -> SampledLoop:
+             amplifier_bandwidth_hz: float | None = AMPLIFIER_BANDWIDTH_HZ, held=None) -> SampledLoop:
     """The rig's sampled loop: the plant held between output updates, the ADXL203 output filter,
     the discrete controller, ``delay_s`` of computational delay (whole samples and a fraction:
     each output reaches the amplifiers ``delay_s`` after the inputs it was computed from were
     sampled) and the amplifiers' current loop (``None``: left out).
 
-    ``controller`` is a ``rig.experiment.DiscreteController``.
+    ``controller`` is a ``rig.experiment.DiscreteController``; ``held``: ``held_plant(plant,
+    controller.dt, delay_s)`` when the caller has it.
     """
     from rig.hardware.accelerometers import BANDWIDTH_HZ
 
     dt = controller.dt
-    if not (np.isfinite(delay_s) and delay_s >= 0):
-        raise ValueError(f"computational delay {delay_s!r} s: must be a finite, non-negative time")
-    n_whole = int(np.floor(delay_s / dt + 1e-9))
-    tau = max(0.0, delay_s - n_whole * dt)
+    n_whole, tau = delay_split(delay_s, dt)
     g = 0.0 if amplifier_bandwidth_hz is None else amplifier_blend(amplifier_bandwidth_hz, dt)
     P = plant.ss(CONTROL_INPUTS)
-    Ad, G_old, G_new = held_input_split(P, dt, tau)
+    Ad, G_old, G_new = held_input_split(P, dt, tau) if held is None else held
     _, _, C, D = parts(P)
     a = np.exp(-2 * np.pi * (BANDWIDTH_HZ if sensor_bandwidth_hz is None else sensor_bandwidth_hz) * dt)
     Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D

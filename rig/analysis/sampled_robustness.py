@@ -87,7 +87,7 @@ def sweep_end(U: dict[str, float], direction: float, cap: float = DELTA_CAP) -> 
     return min([cap] + [e * (1 - 1e-6) for e in ends])
 
 
-def _search(test, direction: float, end: float) -> Failure:
+def first_failure(test, direction: float, end: float) -> Failure:
     """First failure of test(delta) -> None (passes) or (limit, frequency_hz, mode) along ``direction``."""
     bad = test(0.0)
     if bad is not None:
@@ -168,8 +168,8 @@ def sampled_sweep(full: ModalModel, controller, U: dict[str, float], performance
         return None if closed < open_ else (PERFORMANCE, f, mode_near(p, f))
 
     ends = {d: sweep_end({n: u for n, u in U.items() if n in full.names}, d) for d in (-1.0, 1.0)}
-    rs = [_search(unstable, d, ends[d]) for d in (-1.0, 1.0)]
-    rp = [_search(underperforms, d, ends[d]) for d in (-1.0, 1.0)] if performance else [Failure(math.nan, "not evaluated")] * 2
+    rs = [first_failure(unstable, d, ends[d]) for d in (-1.0, 1.0)]
+    rp = [first_failure(underperforms, d, ends[d]) for d in (-1.0, 1.0)] if performance else [Failure(math.nan, "not evaluated")] * 2
     return SampledMargins(rs[0], rs[1], rp[0], rp[1])
 
 
@@ -208,8 +208,8 @@ def continuous_sweep(model: ModalModel, K, U: dict[str, float]) -> SampledMargin
         return PERFORMANCE, f, mode_near(p, f)
 
     ends = {d: sweep_end({n: u for n, u in U.items() if n in model.names}, d) for d in (-1.0, 1.0)}
-    rs = [_search(unstable, d, ends[d]) for d in (-1.0, 1.0)]
-    rp = [_search(underperforms, d, ends[d]) for d in (-1.0, 1.0)]
+    rs = [first_failure(unstable, d, ends[d]) for d in (-1.0, 1.0)]
+    rp = [first_failure(underperforms, d, ends[d]) for d in (-1.0, 1.0)]
     return SampledMargins(rs[0], rs[1], rp[0], rp[1])
 
 

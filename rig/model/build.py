@@ -76,30 +76,38 @@ DAMPER_COEF_FLOOR = 0.01
 STABLE_HD = 0.5
 
 
+def modal_damper_terms(M: np.ndarray, C: np.ndarray, shapes: np.ndarray, frequencies_hz: np.ndarray, table: dict[str, int],
+                       targets: np.ndarray, floor: float = DAMPER_COEF_FLOOR) -> list[tuple[str, np.ndarray, float]]:
+    """(name, c_k, d_k) of one damper per table mode: c_k = M phi_k with the entries under ``floor``
+    of the largest dropped, d_k (N s/m per unit c) topping mode k up from its own damping phi_k^T C phi_k
+    to 2 zeta_k w_k, scaled by 1 / (phi_k^T c_k)^2 for the dropped entries. M, C (nv, nv); shapes
+    (nv, nv) mass-normalised columns; ``table`` table-mode name -> column; ``targets`` zeta per MODE_NAMES."""
+    out = []
+    for name, zeta in zip(MODE_NAMES, targets):
+        i = table[name]
+        phi = shapes[:, i]
+        w = 2 * np.pi * frequencies_hz[i]
+        own = float(phi @ C @ phi)
+        if 2 * zeta * w <= own:
+            raise ValueError(f"mode {name}: the article's own damping already exceeds the target {zeta}")
+        coef = M @ phi
+        coef[np.abs(coef) < floor * np.max(np.abs(coef))] = 0.0
+        out.append((name, coef, (2 * zeta * w - own) / float(phi @ coef) ** 2))
+    return out
+
+
 def add_modal_dampers(spec: mujoco.MjSpec, model: mujoco.MjModel, modes: modal.Modes, targets: np.ndarray,
                       timestep: float | None = None, floor: float = DAMPER_COEF_FLOOR) -> np.ndarray:
     """One fixed tendon per table mode: length ~ modal coordinate, damping tops up to target.
 
-    The tendon's joint coefficients c_k are M phi_k with the entries under ``floor`` (default
-    DAMPER_COEF_FLOOR) of the largest dropped, so its length is (nearly) the modal coordinate eta_k = phi_k^T M q
-    and its damping d_k adds d_k c_k c_k^T to the damping matrix. d_k tops mode k up to
-    2 zeta_k w_k over what the joints, springs and stingers already give, scaled by
-    1 / (phi_k^T c_k)^2 for the dropped entries (the survey's damping moves by under 1e-4).
+    The tendon's joint coefficients c_k and damping d_k are ``modal_damper_terms``'s, so its
+    length is (nearly) the modal coordinate eta_k = phi_k^T M q and it adds d_k c_k c_k^T to the
+    damping matrix (the survey's damping moves by under 1e-4).
     The integrator applies this damping explicitly; ``timestep`` (default the model's) is
     checked against the bound h sum_k d_k c_k^T M^-1 c_k < STABLE_HD. Returns the d_k.
     """
     h = model.opt.timestep if timestep is None else timestep
-    dampers = []
-    for name, zeta in zip(MODE_NAMES, targets):
-        i = modes.table[name]
-        phi = modes.shapes[:, i]
-        w = 2 * np.pi * modes.frequencies_hz[i]
-        own = float(phi @ modes.C @ phi)
-        if 2 * zeta * w <= own:
-            raise ValueError(f"mode {name}: the article's own damping already exceeds the target {zeta}")
-        coef = modes.M @ phi
-        coef[np.abs(coef) < floor * np.max(np.abs(coef))] = 0.0
-        dampers.append((name, coef, (2 * zeta * w - own) / float(phi @ coef) ** 2))
+    dampers = modal_damper_terms(modes.M, modes.C, modes.shapes, modes.frequencies_hz, modes.table, targets, floor)
     explicit_rate = sum(d * float(c @ np.linalg.solve(modes.M, c)) for _, c, d in dampers)
     if explicit_rate * h > STABLE_HD:
         raise StepStabilityError(f"physics step {h:g} s is too long for the modal dampers' explicit damping "

@@ -75,14 +75,16 @@ def site_vertical_jacobian(model: mujoco.MjModel, qpos: np.ndarray, sites=ACCELE
     return out
 
 
-def describe(model: mujoco.MjModel, qpos: np.ndarray, K: np.ndarray, shape: np.ndarray, frequency_hz: float) -> ModeShape:
+def describe(model: mujoco.MjModel, qpos: np.ndarray, K: np.ndarray, shape: np.ndarray, frequency_hz: float,
+             tips_jacobian: np.ndarray | None = None) -> ModeShape:
+    """The mode's shape measures; ``tips_jacobian``: ``site_vertical_jacobian(model, qpos)`` when the caller has it."""
     groups = _joint_groups(model)
     k_diag = model.jnt_stiffness[[model.dof_jntid[d] for d in range(model.nv)]]
     energy = {g: float(np.sum(k_diag[idx] * shape[idx] ** 2)) for g, idx in groups.items()}
     wing_b = energy["wing_left_bending"] + energy["wing_right_bending"]
     wing_t = energy["wing_left_torsion"] + energy["wing_right_torsion"]
     total = float(shape @ K @ shape)
-    tips = site_vertical_jacobian(model, qpos) @ shape
+    tips = (site_vertical_jacobian(model, qpos) if tips_jacobian is None else tips_jacobian) @ shape
     left = tips[[ACCELEROMETERS.index(a) for a, (s, _) in ACCEL_SITES.items() if s == "left"]]
     right = tips[[ACCELEROMETERS.index(a) for a, (s, _) in ACCEL_SITES.items() if s == "right"]]
     denom = np.linalg.norm(left) * np.linalg.norm(right)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rig.analysis import lft, modal_model as mm, mode_uncertainty as mu, robustness
+from rig.analysis import bag_family, lft, modal_model as mm, mode_uncertainty as mu, robustness
 from rig.model.modal import RIGID_BODY_LIMIT_HZ
 from rig.model.reference import MODE_NAMES
 
@@ -59,11 +59,15 @@ def test_family_follows_the_out_of_table_modes_of_every_configuration(surveyed):
     assert np.sqrt(np.mean(family ** 2)) < 0.5 * np.sqrt(np.mean(held ** 2))
 
 
-def test_missing_uncertainty_table_is_refused_naming_the_file(tmp_path):
+@pytest.mark.parametrize("read, line, name, why", [
+    (mu.max_hz, 'out_of_table_max_hz = { value = 1.0, unit = "Hz", status = "derived" }', "out_of_table_max_hz", "above the suspension"),
+    (bag_family.max_moment, 'bag_family_max_moment = { value = -1.0, unit = "1", status = "derived" }', "bag_family_max_moment", "positive"),
+])
+def test_missing_or_bad_uncertainty_entry_is_refused_naming_the_file(tmp_path, read, line, name, why):
     p = tmp_path / "parameters.toml"
     p.write_text("[material]\n")
-    with pytest.raises(mu.UncertaintyParameterError, match=r"parameters.toml: \[uncertainty\] out_of_table_max_hz"):
-        mu.max_hz(p)
-    p.write_text('[uncertainty]\nout_of_table_max_hz = { value = 1.0, unit = "Hz", status = "derived" }\n')
-    with pytest.raises(mu.UncertaintyParameterError, match="above the suspension"):
-        mu.max_hz(p)
+    with pytest.raises(mu.UncertaintyParameterError, match=rf"parameters.toml: \[uncertainty\] {name}"):
+        read(p)
+    p.write_text(f"[uncertainty]\n{line}\n")
+    with pytest.raises(mu.UncertaintyParameterError, match=why):
+        read(p)

@@ -341,6 +341,14 @@ def test_robustness_cli_predicts_the_rig(tmp_path):
     rig = {r["controller"]: r for r in rows if r["evaluated_on"] == "rig"}
     assert rig["LQ"]["rs_modal_limit"] == "instability" and float(rig["LQ"]["rs_modal_pct"]) == 0.0
     assert rig["LQG"]["rs_modal_limit"] == "sweep limit"  # a bound, said so, not a found margin
+    assert {r["family"] for r in rows if r["evaluated_on"] != "rig-bags"} == {"modal delta"}
+    bags = [r for r in rows if r["evaluated_on"] == "rig-bags"]
+    assert sorted(r["family"] for r in bags if r["controller"] == "LQ") == [f"cfg{c} bags" for c in range(1, 7)]
+    for r in bags:  # LQ is unstable on the nominal article already; LQG stays stable to each family's end
+        if r["controller"] == "LQ":
+            assert r["rs_modal_limit"] == "instability" and float(r["rs_modal_pct"]) == 0.0, r
+        else:
+            assert r["rs_modal_limit"] == "sweep limit" and float(r["delta_plus"]) == pytest.approx(float(r["family_delta_max"])), r
     check = read_csv_rows(out / "rig_check.csv")
     assert len(check) == 14 and {"rig_stable", "predicted_least_damped_hz"} <= set(check[0])
     for r in check:
