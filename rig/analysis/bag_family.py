@@ -13,8 +13,8 @@ rig's full linear model and re-solves its modes at each delta, so shapes and fre
 - Damping: the nominal article's own (joints, springs, stingers, feet) plus the modal dampers
   re-tuned to Table A's ratios on the member's table modes by the builder's rule
   (``rig.model.build.modal_damper_terms``), as every configuration of the rig is built.
-- Held at q0 (the approximation): the bags' weight moves the equilibrium (configuration 3's by up
-  to 4 mm or mrad), which the family does not follow, nor the stingers' re-alignment; the input
+- Held at q0 (the approximation): the bags' weight moves the equilibrium (by millimetres or
+  milliradians), which the family does not follow, nor the stingers' re-alignment; the input
   and output matrices are the nominal's. The bags keep configuration c's footprint at every delta
   (their density scales).
 
