@@ -53,6 +53,10 @@ FORCE_ERROR_N = 0.75  # the wind tunnel's 1 V gust burst through 1 N/V less the 
 ROLLOFF_HZ = 3.0
 
 
+class DesignLimitError(ValueError):
+    """A suppression law has no admissible design at the asked speed (the plant's limit, not a fault)."""
+
+
 @dataclass(frozen=True)
 class SampledPlant:
     """The aeroelastic model at one airspeed as the loop samples it, states
@@ -309,7 +313,7 @@ def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str
 
     hi = next((g for g in np.geomspace(1e2, 1e7, 11) if attempt(g) is not None), None)
     if hi is None:
-        raise ValueError(f"{name} at {speed:g} m/s: no admissible H-infinity controller up to gamma = 1e7")
+        raise DesignLimitError(f"{name} at {speed:g} m/s: no admissible H-infinity controller up to gamma = 1e7")
     lo = hi / np.sqrt(10)
     while hi / lo > 1.02:
         mid = math.sqrt(lo * hi)
@@ -473,7 +477,7 @@ def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0,
             try:
                 v, f = closed_loop_flutter(em, rho, speeds, tracked)
                 out[(c, law)] = (v, f, "" if v is not None else f"stable up to {speeds[-1]:g} m/s")
-            except ValueError:  # no admissible design at some speed
+            except DesignLimitError:
                 last = f"stable up to {done[-1]:g} m/s, " if done else ""
                 out[(c, law)] = (None, None, f"{last}no design above")
     return out

@@ -52,8 +52,8 @@ import numpy as np
 
 from rig.aero import suppression, wind_tunnel as wt
 from rig.campaign import driver, executor, runs
-from rig.campaign.flutter_search import (CROSSING, FIRST_PAIR, JUST_ABOVE, MAX_FACTOR, MAX_RUNS, MAX_STEP,  # noqa: F401 - the campaign's names
-    MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, Series, speed_of)
+from rig.campaign.flutter_search import (CROSSING, DESIGN_LIMIT, FIRST_PAIR, JUST_ABOVE, MAX_FACTOR, MAX_RUNS,  # noqa: F401 - the campaign's names
+    MAX_STEP, MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, Series, speed_of)
 from rig.io import atomic_path, atomic_write_text
 from rig.tables import write_csv
 
@@ -298,6 +298,9 @@ def execute_point(task: dict) -> dict:
             h5 = next(f for f in r.files if f.suffix == ".h5").read_bytes()
         summary = {"frequency_hz": r.frequency_hz, "damping_ratio": r.damping_ratio, "growth_rate_1_s": r.growth_rate,
                    "status": r.status, "run_status": r.run_status, "watched": test.watched.name}
+    except suppression.DesignLimitError as exc:  # the law's own limit: the series ends there
+        summary = {"frequency_hz": math.nan, "damping_ratio": math.nan, "growth_rate_1_s": math.nan,
+                   "status": f"{DESIGN_LIMIT}: {exc}", "run_status": ""}
     except Exception as exc:  # noqa: BLE001 - reported per point, the campaign goes on
         summary = {"frequency_hz": math.nan, "damping_ratio": math.nan, "growth_rate_1_s": math.nan,
                    "status": f"failed: {type(exc).__name__}: {exc}", "run_status": "", "traceback": traceback.format_exc()}
@@ -430,7 +433,9 @@ def run_flutter_campaign(spec: FlutterCampaignSpec, progress: Callable[[str], No
             for i, result in pool.run(execute_point, todo, names=[t["key"] for t in todo]):
                 summ = _save(store, result)
                 s = owners[i]
-                if summ["status"].startswith("failed"):
+                if summ["status"].startswith(DESIGN_LIMIT):
+                    s.design_limit = summ["point"]["speed_m_s"]
+                elif summ["status"].startswith("failed"):
                     s.failed = f"{summ['point']['speed_m_s']:.4g} m/s: {summ['status']}"
                     counts["failed"] += 1
                 else:

@@ -17,6 +17,7 @@ import numpy as np
 from rig.aero import wind_tunnel as wt
 
 OPEN_LOOP = "none"
+DESIGN_LIMIT = "design limit"  # a point's status when the law has no design at its speed
 CROSSING = "tunnel: growth-rate zero crossing"
 FIRST_PAIR = (0.97, 1.03)  # x the prediction
 JUST_ABOVE = 1.05  # x V_f: a suppression law's first run, above the open loop's flutter
@@ -76,6 +77,7 @@ class Series:
     max_factor: float = MAX_FACTOR
     points: list[dict] = field(default_factory=list)  # point summaries
     failed: str | None = None
+    design_limit: float | None = None  # m/s: the law has no design there, the search ends below it
 
     @property
     def v_max(self) -> float:
@@ -90,7 +92,7 @@ class Series:
 
     def next_speeds(self) -> list[float]:
         """The speeds (m/s) to run next; [] when the search is over."""
-        if self.failed is not None:
+        if self.failed is not None or self.design_limit is not None:
             return []
         if not self.points:
             if self.prediction is not None:
@@ -166,6 +168,8 @@ class Series:
         if known and all(_side(p) < 0 for p in known):
             vt = speed_of(known[-1])
             why = "the search's maximum" if vt >= self.v_max * (1 - 1e-9) else f"{len(self.points)} runs"
+            if self.design_limit is not None:
+                why = f"no {self.controller} design at {self.design_limit:.4g} m/s"
             return (*head, vt, "", f"lower bound (stable up to {vt:.4g} m/s, {why})")
         if known and all(_side(p) > 0 for p in known):
             vl = speed_of(known[0])

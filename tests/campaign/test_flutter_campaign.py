@@ -87,6 +87,16 @@ def test_no_instability_up_to_the_maximum_is_a_lower_bound():
     assert s.next_speeds() == [] and s.result()[5] == "lower bound (stable up to 30.9 m/s, 2 runs)"
 
 
+def test_a_laws_design_limit_ends_the_search_with_a_lower_bound():
+    s = series(prediction=None, predicted_stable=True)
+    s.controller = "FS-Hinf"
+    s.points = [point(32.7, "decaying", -0.08), point(37.4, "decaying", -0.09)]
+    assert s.next_speeds() == [43.01]
+    s.design_limit = 49.7
+    assert s.next_speeds() == []
+    assert s.result()[3] == 37.4 and s.result()[5] == "lower bound (stable up to 37.4 m/s, no FS-Hinf design at 49.7 m/s)"
+
+
 # ---------------------------------------------------------------- one series on the rig
 
 QUICK = ["campaign", "--wind-tunnel", "--configs", "0", "--modes", "truth", "--controllers", "none", "--decay", "12",
