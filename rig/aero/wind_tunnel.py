@@ -34,6 +34,7 @@ cannot reach without a different mount; both are in the pre-test table.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -61,6 +62,9 @@ ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.Growin
 # its encoder RMS exceeds this multiple of the floor's on some channel: the free response's power
 # then at least three times the noise's.
 FLOOR_FACTOR = 2.0
+# With a law on, a run's growth rate is its free decay's envelope's (``envelope_growth``, from the
+# burst's end); a decay that starts inside the floor is not identified (the law's response buries it).
+AT_FLOOR = "not identified (at the law's noise floor)"
 
 
 class WindTunnelInputError(ValueError):
@@ -242,6 +246,31 @@ def root_at(tm: tunnel.TunnelModel, density: float, speed: float, sweep: pk.Swee
     lam = np.linalg.eigvals(tm.rfa.state_matrix(tm.basis, density, speed))
     lam = lam[lam.imag >= 0]
     return complex(lam[int(np.argmin(np.abs(lam - sweep.p[s, mode])))])
+
+
+def envelope_growth(encoders: np.ndarray, start: int, period_n: int, floor_m: np.ndarray) -> float | None:
+    """The free decay's growth rate (1/s) from its envelope, with a law's noise floor ``floor_m``
+    (4,) m RMS: the least-squares slope of log RMS per period (``period_n`` samples from
+    ``start``, over the four channels, the floor's power taken off) against time, over the
+    periods that stand out of the floor by ``FLOOR_FACTOR`` and the first that does not (a decay
+    that sinks into the floor is decaying, and that period bounds its rate); None when the first
+    period does not stand out or fewer than two periods are in. Periods average the closed
+    loop's beating poles, and the floor is left out instead of being fitted as a pole."""
+    y = np.asarray(encoders, dtype=float)
+    t, logs = [], []
+    for k in range(start, len(y) - period_n + 1, period_n):
+        rms = y[k:k + period_n].std(axis=0)
+        above = np.max(rms / np.maximum(floor_m, 1e-12)) >= FLOOR_FACTOR
+        if not above and not t:
+            return None
+        power = np.sum(rms ** 2) - np.sum(floor_m ** 2)
+        t.append((k + period_n / 2) / 500.0)
+        logs.append(0.5 * np.log(max(power, 0.25 * np.sum(floor_m ** 2))))
+        if not above:
+            break
+    if len(t) < 2:
+        return None
+    return float(np.polyfit(t, logs, 1)[0])
 
 
 def estimate_counts(encoders: np.ndarray, period_n: int, floor_m: np.ndarray | None) -> bool:
@@ -443,10 +472,13 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         ident = identify_decay(enc, run.sample_rate_hz, start, p_watch, p_partner=p_part)
         if ident is None:  # a short record (stopped early): from mid-burst
             ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_watch, p_partner=p_part)
+        if floor is not None and ident is not None:
+            g = envelope_growth(enc, int(round(burst_s * 500)), int(round(2 * np.pi / abs(p_watch.imag) * 500)), floor)
+            ident = None if g is None else dataclasses.replace(ident, growth_rate=g, damping_ratio=-g / abs(ident.pole))
         if not run.ok:
             status = "stopped by the interlock" + (" (growing response)" if "growing response" in run.status else "")
         elif ident is None:
-            status = "not identified"
+            status = "not identified" if floor is None else AT_FLOOR
         else:
             status = "decaying" if ident.growth_rate < 0 else "growing"
         res = SpeedResult(float(U), *(np.nan,) * 3, status, run.status, None, p_pre) if ident is None else \

@@ -61,6 +61,9 @@ HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "flutter_frequenc
 POINT_HEADER = (*wt.WIND_TUNNEL_HEADER, "run_status", "run_key")
 PREDICTION_STEP = 0.05  # x V_f, the closed-loop prediction's speed grid
 FORMAT_VERSION = 2  # 2: the points record their force lookup (a law's commands through the deadzone inverse)
+# How a law-on run's verdict is reached (rig.aero.wind_tunnel.envelope_growth above the law's noise
+# floor): in the law points' keys, so a folder run before it re-runs them.
+LAW_VERDICT = "envelope above the noise floor"
 
 
 class FlutterCampaignError(ValueError):
@@ -318,6 +321,7 @@ def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: 
     pt = {"kind": "wind-tunnel point", "config": series.config, "configuration": inputs.configurations[series.config],
           "mode": series.mode, "controller": series.controller, "controller_digest": ctrl["digest"], "speed_m_s": float(speed),
           "decay_s": float(spec.decay_s), "seed": int(spec.seed), "force_lookup": wt.law_force_lookup(series.controller),
+          **({} if series.controller == OPEN_LOOP else {"law_verdict": LAW_VERDICT}),
           "parameters_digest": inputs.parameters_digest,
           "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION}
     name = f"cfg{series.config}_{series.mode}_{series.controller}_{speed:.4g}".replace(".", "p")

@@ -165,6 +165,27 @@ def test_with_a_law_on_estimates_count_only_above_the_noise_floor_and_while_not_
     assert wt.estimate_counts(growing, n_p, floor)
 
 
+def test_envelope_growth_above_the_floor():
+    """A law-on run's rate from its envelope: a decay to the floor is decaying (its floor entry
+    bounds it), a growth above the floor is growing at about its rate, a decay that starts
+    inside the floor holds none."""
+    rate, f = 500.0, 0.7
+    n_p = int(round(rate / f))
+    t = np.arange(int(20 * rate)) / rate
+    rng = np.random.default_rng(4)
+    floor = np.full(4, 1e-4)
+
+    def enc(x):
+        return x[:, None] * np.array([1.0, 0.8, 1.0, 0.8]) + floor * rng.standard_normal((len(t), 4))
+
+    g = wt.envelope_growth(enc(2e-3 * np.exp(0.03 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor)
+    assert g == pytest.approx(0.03, abs=0.01)
+    g = wt.envelope_growth(enc(2e-3 * np.exp(-0.1 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor)
+    assert g == pytest.approx(-0.1, abs=0.03)
+    assert wt.envelope_growth(enc(2e-3 * np.exp(-2.0 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor) < -0.5
+    assert wt.envelope_growth(enc(1e-4 * np.sin(2 * np.pi * f * t)), 0, n_p, floor) is None
+
+
 def test_era_recovers_a_damped_pair():
     fs, t = 50.0, np.arange(1000) / 50.0
     p = complex(-0.05, 2 * np.pi * 0.7)
