@@ -12,7 +12,14 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    suspension's sub-hertz roots are far stronger there than in the accelerometers), low-passed
    and decimated to about 12 samples per period of the watched root; the identified pole nearest
    the pre-test root gives the frequency, damping ratio and growth rate (Re p); the nearest other
-   pole under ``PARTNER_MAX_ZETA`` damping is the flutter margin's partner mode.
+   pole under ``PARTNER_MAX_ZETA`` damping is the flutter margin's partner mode, except where the
+   partner has its own window (next).
+   **The margin's partner** (the pre-test choice, ``_partner_mode``): at subcritical speeds in the
+   open loop, a burst at the partner's pre-test frequency and a free decay of five of its time
+   constants come before the watched root's burst (``partner_block``), and the partner's pole is
+   fitted on that window with the watched root held at its identified pole (``identify_partner``).
+   The heavily damped partner is gone within seconds of a burst at the watched root's frequency,
+   so the watched root's 20 s decay holds little of it.
 3. **Predictions from the subcritical speeds** (those at or below ``SUBCRITICAL_FRACTION`` of the
    pre-test flutter speed that decayed): the damping trend (growth rate against speed, a
    quadratic through the points, its first zero above the last) and the Zimmerman-Weissenburger
@@ -35,7 +42,7 @@ cannot reach without a different mount; both are in the pre-test table.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -50,7 +57,16 @@ BURST_CYCLES = 3
 BURST_V = 1.0
 DECAY_S = 20.0
 SUBCRITICAL_FRACTION = 0.9
+# A speed given as 0.9 x V_f counts as subcritical to the rounding of a V_f quoted to four
+# significant figures (31.13 m/s for 31.1327 put 0.9 V_f 4e-5 m/s above the line).
+SPEED_ROUNDING = 1e-3
 PARTNER_MAX_ZETA = 0.3
+# The margin's partner root (heavily damped, 0.07-0.15 in configuration 0) gets its own burst and
+# free-decay window before the watched root's burst, at subcritical speeds (``partner_block``).
+PARTNER_BURST_CYCLES = 3
+PARTNER_SETTLE_S = 0.2  # after the burst, before the window: the stingers' drive settles
+PARTNER_WINDOW_TAU = 5.0  # time constants of the partner's pre-test decay: its amplitude down to e^-5
+PARTNER_MIN_S = 4.0
 MAX_MACH = 1.0
 ONLINE_FIRST_PERIODS = 4  # the growing-response stop's first estimate: four periods of free decay
 ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.GrowingResponse)
@@ -158,6 +174,68 @@ def identify_decay(signal: np.ndarray, rate_hz: float, start: int, p_expected: c
     else:
         partner = min(others, key=lambda x: abs(x - p_partner)) if others else None
     return Identified(float(p.imag / (2 * np.pi)), pk.damping_ratio_of(p), float(p.real), partner, complex(p))
+
+
+def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, float]:
+    """The partner's burst and free-decay window (s from the run's start), as (burst end, window
+    start, window end): a sine burst at the pre-test partner root ``p_part`` (1/s) of as many
+    cycles as put the watched root ``p_watched`` outside its spectrum's main lobe (an N-cycle
+    burst's lobe reaches f / N from its frequency f; at least ``PARTNER_BURST_CYCLES``), then
+    ``PARTNER_SETTLE_S`` and ``PARTNER_WINDOW_TAU`` time constants of the partner's pre-test decay
+    (at least ``PARTNER_MIN_S``)."""
+    f, fw = abs(p_part.imag) / (2 * np.pi), abs(p_watched.imag) / (2 * np.pi)
+    cycles = max(PARTNER_BURST_CYCLES, math.ceil(f / max(abs(f - fw), 1e-6 * f)))
+    burst = cycles / f
+    window = max(PARTNER_WINDOW_TAU / max(-p_part.real, 1e-6), PARTNER_MIN_S)
+    return burst, burst + PARTNER_SETTLE_S, burst + PARTNER_SETTLE_S + window
+
+
+def _damped_basis(t: np.ndarray, poles) -> np.ndarray:
+    cols = [np.ones_like(t)]
+    for p in poles:
+        e = np.exp(p.real * t)
+        cols += [e * np.cos(p.imag * t), e * np.sin(p.imag * t)]
+    return np.column_stack(cols)
+
+
+def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, float, float], p_part: complex,
+                     p_watched: complex) -> complex | None:
+    """The partner's pole (1/s) from its own free-decay window ``block`` (``partner_block``) of
+    ``signal`` (n, c): a least-squares fit of two damped sinusoids with shared poles on every
+    channel (variable projection: amplitudes and phases linear, the partner's pole nonlinear,
+    started at the pre-test ``p_part``), the watched root held at ``p_watched``, the pole
+    identified from its own 20 s decay. Why not ERA's nearest pole: in a window a few partner
+    time constants long, 0.16 Hz from a root ten times less damped (configuration 0), the ERA's
+    pole moved with the order and the window (damping ratio 0.10-0.24 at 0.8 V_f); with the
+    watched root known the window holds one unknown root. None if the fit fails."""
+    from scipy import optimize, signal as sps
+
+    a, b = int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz))
+    # Low-passed over the whole record and then cut: a filter run on the window alone distorts
+    # its first samples, where a heavily damped root has most of its amplitude (on a synthetic
+    # window that moved the partner's frequency by +3.7 %).
+    q = max(1, int(rate_hz / (12 * abs(p_part.imag) / (2 * np.pi))))
+    y = np.asarray(signal[:b + 64 * q], dtype=float)
+    if q > 1:
+        y = sps.decimate(y - y[a:b].mean(axis=0), q, axis=0, ftype="fir", zero_phase=True)
+    y = y[-(-a // q):b // q]
+    if len(y) < 30:
+        return None
+    scale = y.std(axis=0)
+    y = y[:, scale > 0] / scale[scale > 0]
+    t = np.arange(len(y)) * q / rate_hz
+
+    def residual(x):
+        B = _damped_basis(t, (complex(x[0], x[1]), p_watched))
+        c = np.linalg.lstsq(B, y, rcond=None)[0]
+        return (y - B @ c).ravel()
+
+    try:
+        r = optimize.least_squares(residual, [p_part.real, abs(p_part.imag)], x_scale="jac")
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    p = complex(r.x[0], abs(r.x[1]))
+    return p if r.success and np.isfinite(p) else None
 
 
 # ---- flutter-speed predictions
@@ -402,6 +480,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     predicted = {"p-rfa": watched, "p-k": p_k.first, "p-rfa wing": next((c for c in p_rfa.crossings if not c.name.startswith("suspension")
                                                                           and c.kind == "flutter"), None)}
     partner = _partner_mode(p_rfa, watched)
+    partner_name = None if partner is None else p_rfa.names[partner]
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
     design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
         controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
@@ -413,16 +492,27 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         p_part = None if partner is None else root_at(tm, density, U, p_rfa, partner)
         f_burst = abs(p_pre.imag) / (2 * np.pi)
         burst_s = BURST_CYCLES / f_burst
-        n = int(round((burst_s + decay_s) * 500))
+        # The margin's partner gets its own burst and free-decay window first, in the open loop at
+        # subcritical speeds only (where the margin is computed): other runs are excited as before.
+        block = partner_block(p_part, p_pre) if (p_part is not None and law is None
+                                                 and U <= SUBCRITICAL_FRACTION * watched.speed * (1 + SPEED_ROUNDING)) else None
+        t0 = 0.0 if block is None else block[2]
+        n = int(round((t0 + burst_s + decay_s) * 500))
         volts = np.zeros((n, 2))
+        if block is not None:
+            pb = signals.sine_dwell(block[0], BURST_V, frequency_hz=abs(p_part.imag) / (2 * np.pi))
+            if antisymmetric(partner_name):
+                pb[:, 1] *= -1
+            volts[:len(pb)] = pb
         b = signals.sine_dwell(burst_s, BURST_V, frequency_hz=f_burst)
         if antisymmetric(watched.name):
             b[:, 1] *= -1
-        volts[:len(b)] = b
+        i0 = int(round(t0 * 500))
+        volts[i0:i0 + len(b)] = b
         ctrl = law
         floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
         p_watch = p_pre if law is None else closed_loop_root(em, float(U), density, law, p_pre)
-        limits = flutter_interlock(burst_s, p_watch, floor_m=floor)
+        limits = flutter_interlock(t0 + burst_s, p_watch, floor_m=floor)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, hold=hold, record_segments=record is not None)
             rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits, force_lookup=lookup)
@@ -435,14 +525,18 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
                 "wind_tunnel_mode": mode, "run_name": name, **({"aero_load_hold": hold} if mode == "truth" else {}),
                 "encoder_noise_floor_m": None if floor is None else [float(x) for x in floor],
-                "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)]}
+                "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)], "watched_burst_start_s": t0,
+                **({} if p_part is None else {"partner_root_1_s": [float(p_part.real), float(p_part.imag)]}),
+                **({} if block is None else {"partner_burst_s": block[0], "partner_window_s": [block[0], block[2]]})}
         run = rig_.run(volts, ctrl, n / 500, seed=seed, metadata=meta)
         tare = run.tare["encoder_m"].data
         enc = run["encoder_m"] - tare.mean(axis=0) if len(tare) else run["encoder_m"]
-        start = int(round((burst_s + 1.0) * 500))
+        start = int(round((t0 + burst_s + 1.0) * 500))
         ident = identify_decay(enc, run.sample_rate_hz, start, p_watch, p_partner=p_part)
         if ident is None:  # a short record (stopped early): from mid-burst
-            ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_watch, p_partner=p_part)
+            ident = identify_decay(enc, run.sample_rate_hz, int(round((t0 + burst_s / 2) * 500)), p_watch, p_partner=p_part)
+        if ident is not None and block is not None:
+            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole))
         if not run.ok:
             status = "stopped by the interlock" + (" (growing response)" if "growing response" in run.status else "")
         elif ident is None:
@@ -482,7 +576,7 @@ def _nominal_model(setup: ironbird.FlutterSetup) -> emulation.EmulationModel:
 
 
 def _predictions(results: list[SpeedResult], v_pre: float, density: float) -> dict[str, float | None]:
-    sub = [r for r in results if r.status == "decaying" and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + 1e-9)]
+    sub = [r for r in results if r.status == "decaying" and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + SPEED_ROUNDING)]
     speeds = [r.speed for r in sub]
     out = {"pre-test p-method (rfa)": v_pre,
            "tunnel: growth-rate zero crossing": tunnel_crossing([r.speed for r in results], [r.growth_rate for r in results],
@@ -494,7 +588,7 @@ def _predictions(results: list[SpeedResult], v_pre: float, density: float) -> di
     # The same margin on the pre-test model's own roots at the same speeds: the method's error
     # apart from the identification's.
     model = [(r.speed, zimmerman_weissenburger(r.predicted, r.predicted_partner)) for r in results
-             if r.predicted_partner is not None and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + 1e-9)]
+             if r.predicted_partner is not None and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + SPEED_ROUNDING)]
     out["flutter margin on the pre-test roots (same speeds)"] = (
         predict_margin([s for s, _ in model], [f for _, f in model], density) if len(model) >= 3 else None)
     return out

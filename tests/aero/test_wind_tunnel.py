@@ -12,7 +12,7 @@ import pytest
 
 from rig import experiment
 from rig.report.live import record_run
-from rig.aero import wind_tunnel as wt
+from rig.aero import pk, wind_tunnel as wt
 
 
 class Recorder:
@@ -112,6 +112,31 @@ def test_zimmerman_weissenburger_margin_and_predictions():
     assert wt.tunnel_crossing([28.0, 32.0], [-0.02, 0.02], ["decaying", "growing"]) == pytest.approx(30.0)
 
 
+def test_the_partner_root_is_identified_from_its_own_window_beside_a_lightly_damped_root():
+    """``identify_partner`` on a synthetic partner window (four encoders, shapes differing by
+    root): configuration 0's pair at 0.9 V_f (watched 0.692 Hz, damping 0.0124; partner 0.851 Hz,
+    0.154), the watched root three times the partner's amplitude, a static offset and noise. The
+    partner comes back within 0.5 % in frequency and 5 % in damping ratio; ERA's nearest pole on
+    the same window is the comparison the fit replaced. ``partner_block``'s burst puts the watched
+    root outside its main lobe."""
+    rate = 500.0
+    p_w = complex(-0.0124 * 2 * np.pi * 0.692, 2 * np.pi * 0.692)
+    z, f = 0.154, 0.851
+    p_p = complex(-z * 2 * np.pi * f, 2 * np.pi * f * np.sqrt(1 - z * z))
+    block = wt.partner_block(p_p, p_w)
+    cycles = block[0] * abs(p_p.imag) / (2 * np.pi)
+    assert f / cycles < f - 0.692 and cycles == pytest.approx(round(cycles), abs=1e-9) and cycles >= wt.PARTNER_BURST_CYCLES
+    assert block[2] - block[1] == pytest.approx(max(wt.PARTNER_WINDOW_TAU / -p_p.real, wt.PARTNER_MIN_S))
+    t = np.arange(int(block[2] * rate) + 10) / rate - block[0]
+    rng = np.random.default_rng(3)
+    x = (3.0 * np.exp(p_w.real * t)[:, None] * np.sin(p_w.imag * t)[:, None] * np.array([1.0, 0.4, 1.0, 0.4])
+         + np.exp(p_p.real * t)[:, None] * np.sin(p_p.imag * t + 0.7)[:, None] * np.array([0.5, 1.0, 0.5, 1.0]))
+    y = 1e-3 * (0.2 + x) + 2e-6 * rng.standard_normal(x.shape)
+    got = wt.identify_partner(y, rate, block, complex(1.1 * p_p.real, 0.97 * p_p.imag), p_w)
+    assert abs(got.imag) == pytest.approx(p_p.imag, rel=0.005)
+    assert pk.damping_ratio_of(got) == pytest.approx(z, rel=0.05)
+
+
 def test_flutter_interlock_stops_a_growing_free_decay_and_not_a_beating_stable_one():
     """The wind tunnel's growing-response stop (ERA on-line) on synthetic encoders: the watched
     root at 0.7 Hz, a faster stable root's transient, a static offset, noise. Growing at +0.022 1/s
@@ -194,22 +219,38 @@ def test_cli_refuses_bad_input_before_any_work(tmp_path, capsys):
     assert "error:" in capsys.readouterr().err
 
 
+VF0 = 31.1327  # the p-method's first crossing of configuration 0 (suspension_x, 0.697 Hz)
+
+
+@pytest.fixture(scope="module")
+def tunnel_config0(tmp_path_factory):
+    path = tmp_path_factory.mktemp("tunnel0")
+    return wt.run_wind_tunnel(0, [f * VF0 for f in (0.6, 0.7, 0.8, 0.9, 0.97, 1.03)], path, record=record_run), path
+
+
 @pytest.mark.slow
-def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
-    """Configuration 0 (about 1 min): decaying at 0.97 V_f, growing or stopped at 1.03 V_f, the
+def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
+    """Configuration 0 (about 1.5 min): decaying at 0.97 V_f, growing or stopped at 1.03 V_f, the
     tunnel's crossing within 1 % of the p-method's, the Zimmerman-Weissenburger margin from
-    <= 0.9 V_f on the pre-test roots within 3 % (the damping trend's quadratic extrapolation is reported, not held:
-    it moved from -2.0 % to +3.7 % between two runs that differ by rounding)."""
-    vf = 31.1327  # the p-method's first crossing of configuration 0 (suspension_x, 0.697 Hz)
-    test = wt.run_wind_tunnel(0, [f * vf for f in (0.6, 0.7, 0.8, 0.9, 0.97, 1.03)], tmp_path, record=record_run)
+    <= 0.9 V_f on the pre-test roots within 3 %, the margin's partner identified at each
+    subcritical speed close to the pre-test root (the damping trend's quadratic extrapolation is
+    reported, not held: it moved from -2.0 % to +3.7 % between two runs that differ by rounding)."""
+    vf = VF0
+    test, tmp_path = tunnel_config0
     assert test.watched.speed == pytest.approx(vf, rel=1e-3)
     status = [r.status for r in test.results]
     assert status[-2] == "decaying" and (status[-1] == "growing" or status[-1].startswith("stopped by the interlock"))
     assert test.flutter["tunnel: growth-rate zero crossing"] == pytest.approx(vf, rel=0.01)
-    # The margin method on the pre-test roots holds 3 %; on the identified roots it does not
-    # reliably (-1.9 %, -6.6 %, -7.4 % in three runs: the heave partner's damping, 0.1-0.2, is
-    # poorly identified), so that value is reported, not held.
     assert test.flutter["flutter margin on the pre-test roots (same speeds)"] == pytest.approx(vf, rel=0.03)
+    # The margin's partner (heave, damping ratio 0.07-0.15), identified from its own burst and
+    # window, against the p-method's root at the same speed, at every subcritical speed (0.6-0.9
+    # V_f; measured: within 2.1 % in frequency and 0.006 in damping ratio; the partner read off
+    # the watched root's decay missed by up to 0.032 in damping ratio).
+    sub = [r for r in test.results if r.speed <= wt.SUBCRITICAL_FRACTION * vf * (1 + wt.SPEED_ROUNDING)]
+    assert len(sub) == 4
+    for r in sub:
+        assert abs(r.partner.imag) == pytest.approx(abs(r.predicted_partner.imag), rel=0.03)
+        assert pk.damping_ratio_of(r.partner) == pytest.approx(pk.damping_ratio_of(r.predicted_partner), abs=0.01)
     assert test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"] is not None
     rows = list(csv.DictReader(open(tmp_path / "wind_tunnel.csv")))
     assert len(rows) == 6 and set(rows[0]) == set(wt.WIND_TUNNEL_HEADER)
@@ -219,6 +260,16 @@ def test_tunnel_flutter_speed_matches_the_p_method(tmp_path):
         assert f.attrs["airspeed_unit"] == "m/s" and f.attrs["airspeed_m_s"] > 0 and f["aero/segment_force_n"].attrs["unit"] == "N"
         assert json.loads(f.attrs["metadata"])["aero_load_hold"] == test.model.hold  # the parameter file's [aero] load_hold
     assert len(list(tmp_path.glob("*.rrd"))) == 6
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="unmet (README, The article in air): +3.25 % on configuration 0; the watched root's "
+                   "damping ratio identified at 0.6-0.7 V_f lies 0.005-0.01 above the p-method's")
+def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent(tunnel_config0):
+    """Issue 16's target: the Zimmerman-Weissenburger margin on the identified roots from <= 0.9
+    V_f predicts the p-method's flutter speed within 3 % (configuration 0)."""
+    test, _ = tunnel_config0
+    assert test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"] == pytest.approx(VF0, rel=0.03)
 
 
 @pytest.mark.slow
