@@ -17,7 +17,8 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    **The margin's partner** (the pre-test choice, ``_partner_mode``): at subcritical speeds in the
    open loop, a burst at the partner's pre-test frequency and a free decay of five of its time
    constants come before the watched root's burst (``partner_block``), and the partner's pole is
-   fitted on that window with the watched root held at its identified pole (``identify_partner``).
+   fitted on that window with the watched root held at its identified pole (``identify_partner``,
+   ``rig.aero.partner``).
    The heavily damped partner is gone within seconds of a burst at the watched root's frequency,
    so the watched root's 20 s decay holds little of it.
 3. **Predictions from the subcritical speeds** (those at or below ``SUBCRITICAL_FRACTION`` of the
@@ -49,6 +50,7 @@ import numpy as np
 
 from rig.tables import write_csv
 from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
+from rig.aero.partner import identify_partner, partner_block
 
 WIND_TUNNEL_HEADER = ("config", "mode", "controller", "speed_m_s", "frequency_hz", "damping_ratio", "growth_rate_1_s", "status")
 FLUTTER_TEST_HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "method")
@@ -61,12 +63,6 @@ SUBCRITICAL_FRACTION = 0.9
 # significant figures (31.13 m/s for 31.1327 put 0.9 V_f 4e-5 m/s above the line).
 SPEED_ROUNDING = 1e-3
 PARTNER_MAX_ZETA = 0.3
-# The margin's partner root (heavily damped, 0.07-0.15 in configuration 0) gets its own burst and
-# free-decay window before the watched root's burst, at subcritical speeds (``partner_block``).
-PARTNER_BURST_CYCLES = 3
-PARTNER_SETTLE_S = 0.2  # after the burst, before the window: the stingers' drive settles
-PARTNER_WINDOW_TAU = 5.0  # time constants of the partner's pre-test decay: its amplitude down to e^-5
-PARTNER_MIN_S = 4.0
 MAX_MACH = 1.0
 ONLINE_FIRST_PERIODS = 4  # the growing-response stop's first estimate: four periods of free decay
 ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.GrowingResponse)
@@ -174,68 +170,6 @@ def identify_decay(signal: np.ndarray, rate_hz: float, start: int, p_expected: c
     else:
         partner = min(others, key=lambda x: abs(x - p_partner)) if others else None
     return Identified(float(p.imag / (2 * np.pi)), pk.damping_ratio_of(p), float(p.real), partner, complex(p))
-
-
-def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, float]:
-    """The partner's burst and free-decay window (s from the run's start), as (burst end, window
-    start, window end): a sine burst at the pre-test partner root ``p_part`` (1/s) of as many
-    cycles as put the watched root ``p_watched`` outside its spectrum's main lobe (an N-cycle
-    burst's lobe reaches f / N from its frequency f; at least ``PARTNER_BURST_CYCLES``), then
-    ``PARTNER_SETTLE_S`` and ``PARTNER_WINDOW_TAU`` time constants of the partner's pre-test decay
-    (at least ``PARTNER_MIN_S``)."""
-    f, fw = abs(p_part.imag) / (2 * np.pi), abs(p_watched.imag) / (2 * np.pi)
-    cycles = max(PARTNER_BURST_CYCLES, math.ceil(f / max(abs(f - fw), 1e-6 * f)))
-    burst = cycles / f
-    window = max(PARTNER_WINDOW_TAU / max(-p_part.real, 1e-6), PARTNER_MIN_S)
-    return burst, burst + PARTNER_SETTLE_S, burst + PARTNER_SETTLE_S + window
-
-
-def _damped_basis(t: np.ndarray, poles) -> np.ndarray:
-    cols = [np.ones_like(t)]
-    for p in poles:
-        e = np.exp(p.real * t)
-        cols += [e * np.cos(p.imag * t), e * np.sin(p.imag * t)]
-    return np.column_stack(cols)
-
-
-def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, float, float], p_part: complex,
-                     p_watched: complex) -> complex | None:
-    """The partner's pole (1/s) from its own free-decay window ``block`` (``partner_block``) of
-    ``signal`` (n, c): a least-squares fit of two damped sinusoids with shared poles on every
-    channel (variable projection: amplitudes and phases linear, the partner's pole nonlinear,
-    started at the pre-test ``p_part``), the watched root held at ``p_watched``, the pole
-    identified from its own 20 s decay. Why not ERA's nearest pole: in a window a few partner
-    time constants long, 0.16 Hz from a root ten times less damped (configuration 0), the ERA's
-    pole moved with the order and the window (damping ratio 0.10-0.24 at 0.8 V_f); with the
-    watched root known the window holds one unknown root. None if the fit fails."""
-    from scipy import optimize, signal as sps
-
-    a, b = int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz))
-    # Low-passed over the whole record and then cut: a filter run on the window alone distorts
-    # its first samples, where a heavily damped root has most of its amplitude (on a synthetic
-    # window that moved the partner's frequency by +3.7 %).
-    q = max(1, int(rate_hz / (12 * abs(p_part.imag) / (2 * np.pi))))
-    y = np.asarray(signal[:b + 64 * q], dtype=float)
-    if q > 1:
-        y = sps.decimate(y - y[a:b].mean(axis=0), q, axis=0, ftype="fir", zero_phase=True)
-    y = y[-(-a // q):b // q]
-    if len(y) < 30:
-        return None
-    scale = y.std(axis=0)
-    y = y[:, scale > 0] / scale[scale > 0]
-    t = np.arange(len(y)) * q / rate_hz
-
-    def residual(x):
-        B = _damped_basis(t, (complex(x[0], x[1]), p_watched))
-        c = np.linalg.lstsq(B, y, rcond=None)[0]
-        return (y - B @ c).ravel()
-
-    try:
-        r = optimize.least_squares(residual, [p_part.real, abs(p_part.imag)], x_scale="jac")
-    except (ValueError, np.linalg.LinAlgError):
-        return None
-    p = complex(r.x[0], abs(r.x[1]))
-    return p if r.success and np.isfinite(p) else None
 
 
 # ---- flutter-speed predictions

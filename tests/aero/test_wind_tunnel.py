@@ -12,7 +12,7 @@ import pytest
 
 from rig import experiment
 from rig.report.live import record_run
-from rig.aero import pk, wind_tunnel as wt
+from rig.aero import partner, pk, wind_tunnel as wt
 
 
 class Recorder:
@@ -123,16 +123,16 @@ def test_the_partner_root_is_identified_from_its_own_window_beside_a_lightly_dam
     p_w = complex(-0.0124 * 2 * np.pi * 0.692, 2 * np.pi * 0.692)
     z, f = 0.154, 0.851
     p_p = complex(-z * 2 * np.pi * f, 2 * np.pi * f * np.sqrt(1 - z * z))
-    block = wt.partner_block(p_p, p_w)
+    block = partner.partner_block(p_p, p_w)
     cycles = block[0] * abs(p_p.imag) / (2 * np.pi)
-    assert f / cycles < f - 0.692 and cycles == pytest.approx(round(cycles), abs=1e-9) and cycles >= wt.PARTNER_BURST_CYCLES
-    assert block[2] - block[1] == pytest.approx(max(wt.PARTNER_WINDOW_TAU / -p_p.real, wt.PARTNER_MIN_S))
+    assert f / cycles < f - 0.692 and cycles == pytest.approx(round(cycles), abs=1e-9) and cycles >= partner.PARTNER_BURST_CYCLES
+    assert block[2] - block[1] == pytest.approx(max(partner.PARTNER_WINDOW_TAU / -p_p.real, partner.PARTNER_MIN_S))
     t = np.arange(int(block[2] * rate) + 10) / rate - block[0]
     rng = np.random.default_rng(3)
     x = (3.0 * np.exp(p_w.real * t)[:, None] * np.sin(p_w.imag * t)[:, None] * np.array([1.0, 0.4, 1.0, 0.4])
          + np.exp(p_p.real * t)[:, None] * np.sin(p_p.imag * t + 0.7)[:, None] * np.array([0.5, 1.0, 0.5, 1.0]))
     y = 1e-3 * (0.2 + x) + 2e-6 * rng.standard_normal(x.shape)
-    got = wt.identify_partner(y, rate, block, complex(1.1 * p_p.real, 0.97 * p_p.imag), p_w)
+    got = partner.identify_partner(y, rate, block, complex(1.1 * p_p.real, 0.97 * p_p.imag), p_w)
     assert abs(got.imag) == pytest.approx(p_p.imag, rel=0.005)
     assert pk.damping_ratio_of(got) == pytest.approx(z, rel=0.05)
 

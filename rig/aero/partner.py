@@ -1,0 +1,83 @@
+"""The flutter margin's partner root in the wind tunnel: its own excitation and identification.
+
+The Zimmerman-Weissenburger margin pairs the watched root with a partner (``wind_tunnel._partner_mode``,
+heave in configuration 0), damped several times more: it is gone within seconds of a burst at
+the watched root's frequency, so the watched root's 20 s decay holds little of it.
+At subcritical speeds in the open loop the run therefore starts with a burst at the partner's
+pre-test frequency and a free-decay window of a few of its time constants (``partner_block``),
+and the partner's pole is fitted on that window with the watched root known
+(``identify_partner``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+PARTNER_BURST_CYCLES = 3
+PARTNER_SETTLE_S = 0.2  # after the burst, before the window: the stingers' drive settles
+PARTNER_WINDOW_TAU = 5.0  # time constants of the partner's pre-test decay: its amplitude down to e^-5
+PARTNER_MIN_S = 4.0
+
+
+def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, float]:
+    """The partner's burst and free-decay window (s from the run's start), as (burst end, window
+    start, window end): a sine burst at the pre-test partner root ``p_part`` (1/s) of as many
+    cycles as put the watched root ``p_watched`` outside its spectrum's main lobe (an N-cycle
+    burst's lobe reaches f / N from its frequency f; at least ``PARTNER_BURST_CYCLES``), then
+    ``PARTNER_SETTLE_S`` and ``PARTNER_WINDOW_TAU`` time constants of the partner's pre-test decay
+    (at least ``PARTNER_MIN_S``)."""
+    f, fw = abs(p_part.imag) / (2 * np.pi), abs(p_watched.imag) / (2 * np.pi)
+    cycles = max(PARTNER_BURST_CYCLES, math.ceil(f / max(abs(f - fw), 1e-6 * f)))
+    burst = cycles / f
+    window = max(PARTNER_WINDOW_TAU / max(-p_part.real, 1e-6), PARTNER_MIN_S)
+    return burst, burst + PARTNER_SETTLE_S, burst + PARTNER_SETTLE_S + window
+
+
+def _damped_basis(t: np.ndarray, poles) -> np.ndarray:
+    cols = [np.ones_like(t)]
+    for p in poles:
+        e = np.exp(p.real * t)
+        cols += [e * np.cos(p.imag * t), e * np.sin(p.imag * t)]
+    return np.column_stack(cols)
+
+
+def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, float, float], p_part: complex,
+                     p_watched: complex) -> complex | None:
+    """The partner's pole (1/s) from its own free-decay window ``block`` (``partner_block``) of
+    ``signal`` (n, c): a least-squares fit of two damped sinusoids with shared poles on every
+    channel (variable projection: amplitudes and phases linear, the partner's pole nonlinear,
+    started at the pre-test ``p_part``), the watched root held at ``p_watched``, the pole
+    identified from its own 20 s decay. Why not ERA's nearest pole: in a window a few partner
+    time constants long, beside a root close in frequency and far less damped, the ERA's pole
+    moved with the order and the window's start and length (README, The article in air); with
+    the watched root known the window holds one unknown root. None if the fit fails."""
+    from scipy import optimize, signal as sps
+
+    a, b = int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz))
+    # Low-passed over the whole record and then cut: a filter run on the window alone distorts
+    # its first samples, where a heavily damped root has most of its amplitude (it biased the
+    # partner's frequency on a synthetic window: README).
+    q = max(1, int(rate_hz / (12 * abs(p_part.imag) / (2 * np.pi))))
+    y = np.asarray(signal[:b + 64 * q], dtype=float)
+    if q > 1:
+        y = sps.decimate(y - y[a:b].mean(axis=0), q, axis=0, ftype="fir", zero_phase=True)
+    y = y[-(-a // q):b // q]
+    if len(y) < 30:
+        return None
+    scale = y.std(axis=0)
+    y = y[:, scale > 0] / scale[scale > 0]
+    t = np.arange(len(y)) * q / rate_hz
+
+    def residual(x):
+        B = _damped_basis(t, (complex(x[0], x[1]), p_watched))
+        c = np.linalg.lstsq(B, y, rcond=None)[0]
+        return (y - B @ c).ravel()
+
+    try:
+        r = optimize.least_squares(residual, [p_part.real, abs(p_part.imag)], x_scale="jac")
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    p = complex(r.x[0], abs(r.x[1]))
+    return p if r.success and np.isfinite(p) else None
