@@ -12,7 +12,15 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    suspension's sub-hertz roots are far stronger there than in the accelerometers), low-passed
    and decimated to about 12 samples per period of the watched root; the identified pole nearest
    the pre-test root gives the frequency, damping ratio and growth rate (Re p); the nearest other
-   pole under ``PARTNER_MAX_ZETA`` damping is the flutter margin's partner mode.
+   pole under ``PARTNER_MAX_ZETA`` damping is the flutter margin's partner mode, except where the
+   partner has its own window (next).
+   **The margin's partner** (the pre-test choice, ``_partner_mode``): at subcritical speeds in the
+   open loop, a burst at the partner's pre-test frequency and a free decay of five of its time
+   constants come before the watched root's burst (``partner_block``), and the partner's pole is
+   fitted on that window with the watched root held at its identified pole (``identify_partner``,
+   ``rig.aero.partner``).
+   The heavily damped partner is gone within seconds of a burst at the watched root's frequency,
+   so the watched root's 20 s decay holds little of it.
 3. **Predictions from the subcritical speeds** (those at or below ``SUBCRITICAL_FRACTION`` of the
    pre-test flutter speed that decayed): the damping trend (growth rate against speed, a
    quadratic through the points, its first zero above the last) and the Zimmerman-Weissenburger
@@ -34,15 +42,16 @@ cannot reach without a different mount; both are in the pre-test table.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from rig.tables import write_csv
 from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
+from rig.aero.law_on import AT_FLOOR, closed_loop_root, envelope_growth, estimate_counts, law_force_lookup
+from rig.aero.partner import identify_partner, partner_block
 
 WIND_TUNNEL_HEADER = ("config", "mode", "controller", "speed_m_s", "frequency_hz", "damping_ratio", "growth_rate_1_s", "status")
 FLUTTER_TEST_HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "method")
@@ -51,20 +60,13 @@ BURST_CYCLES = 3
 BURST_V = 1.0
 DECAY_S = 20.0
 SUBCRITICAL_FRACTION = 0.9
+# A speed given as 0.9 x V_f counts as subcritical to the rounding of a V_f quoted to four
+# significant figures (31.13 m/s for 31.1327 put 0.9 V_f 4e-5 m/s above the line).
+SPEED_ROUNDING = 1e-3
 PARTNER_MAX_ZETA = 0.3
 MAX_MACH = 1.0
 ONLINE_FIRST_PERIODS = 4  # the growing-response stop's first estimate: four periods of free decay
 ONLINE_CONFIRM = 2  # and its positive estimates in a row (rig.experiment.GrowingResponse)
-# With a control law on, the law feeds the accelerometer noise to the stingers and the free decay
-# sinks into a stationary random response (rig.aero.suppression.noise_floor). A record at that
-# floor holds no growth rate: an identification there reads the random response as a pole near
-# zero damping (on the rig: a decaying FS-LQG run read +0.24 1/s on-line). A period counts while
-# its encoder RMS exceeds this multiple of the floor's on some channel: the free response's power
-# then at least three times the noise's.
-FLOOR_FACTOR = 2.0
-# With a law on, a run's growth rate is its free decay's envelope's (``envelope_growth``, from the
-# burst's end); a decay that starts inside the floor is not identified (the law's response buries it).
-AT_FLOOR = "not identified (at the law's noise floor)"
 
 
 class WindTunnelInputError(ValueError):
@@ -248,62 +250,6 @@ def root_at(tm: tunnel.TunnelModel, density: float, speed: float, sweep: pk.Swee
     return complex(lam[int(np.argmin(np.abs(lam - sweep.p[s, mode])))])
 
 
-def envelope_growth(encoders: np.ndarray, start: int, period_n: int, floor_m: np.ndarray) -> float | None:
-    """The free decay's growth rate (1/s) from its envelope, with a law's noise floor ``floor_m``
-    (4,) m RMS: the least-squares slope of log RMS per period (``period_n`` samples from
-    ``start``, over the four channels, the floor's power taken off) against time, over the
-    periods that stand out of the floor by ``FLOOR_FACTOR`` and the first that does not (a decay
-    that sinks into the floor is decaying, and that period bounds its rate); None when the first
-    period does not stand out or fewer than two periods are in. Periods average the closed
-    loop's beating poles, and the floor is left out instead of being fitted as a pole."""
-    y = np.asarray(encoders, dtype=float)
-    t, logs = [], []
-    for k in range(start, len(y) - period_n + 1, period_n):
-        rms = y[k:k + period_n].std(axis=0)
-        above = np.max(rms / np.maximum(floor_m, 1e-12)) >= FLOOR_FACTOR
-        if not above and not t:
-            return None
-        power = np.sum(rms ** 2) - np.sum(floor_m ** 2)
-        t.append((k + period_n / 2) / 500.0)
-        logs.append(0.5 * np.log(max(power, 0.25 * np.sum(floor_m ** 2))))
-        if not above:
-            break
-    if len(t) < 2:
-        return None
-    return float(np.polyfit(t, logs, 1)[0])
-
-
-def estimate_counts(encoders: np.ndarray, period_n: int, floor_m: np.ndarray | None) -> bool:
-    """Whether the on-line growth estimate on ``encoders`` (n, 4) m counts, with a law's noise
-    floor ``floor_m`` (4,) m RMS (always without one, the open loop): the last period
-    (``period_n`` samples) must stand out of the floor by ``FLOOR_FACTOR`` on some channel, and
-    the last two periods must not be smaller than the two before (RMS over the channels). The second rule is for
-    the closed loop's closely spaced poles: the estimator's pole beside the regulator's, a few
-    hundredths of a hertz apart, beat over tens of seconds, and an identification on a shorter
-    record can read the beat as one growing pole while the response shrinks (on the rig:
-    FS-LQG in configuration 3 at 31.26 m/s read +0.036 1/s on-line, its envelope falling from
-    2.3 to 0.7 mm, the full record -0.028 1/s)."""
-    if floor_m is None:
-        return True
-    y = np.asarray(encoders, dtype=float)
-    last = y[-period_n:].std(axis=0)
-    if np.max(last / np.maximum(floor_m, 1e-12)) < FLOOR_FACTOR:
-        return False
-    if len(y) < 4 * period_n:
-        return True
-    return bool(np.linalg.norm(y[-2 * period_n:].std(axis=0)) >= np.linalg.norm(y[-4 * period_n:-2 * period_n].std(axis=0)))
-
-
-def closed_loop_root(em: emulation.EmulationModel, speed: float, density: float, law, p_open: complex) -> complex:
-    """The watched root with a control law on: the pole of the rig's sampled loop on the
-    configuration's model (``suppression.closed_loop_poles``) nearest the open loop's root
-    ``p_open`` (1/s) in frequency. The identification picks the decay's pole nearest the
-    watched root: the open loop's, growing above V_f, would draw it to a growing pole."""
-    poles = suppression.closed_loop_poles(em, speed, density, law)
-    poles = poles[np.isfinite(poles) & (poles.imag > 0)]
-    return complex(poles[np.argmin(np.abs(poles.imag - abs(p_open.imag)))])
-
-
 def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0, floor_m: np.ndarray | None = None):
     """The rig's interlock with the flutter test's stop on a growing free response: the watched
     root's growth rate identified on-line (``identify_decay``, the same ERA as the speed's
@@ -324,16 +270,6 @@ def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0, fl
 
     return experiment.Interlock(growth=experiment.GrowingResponse(burst_s + 1.0, period, ONLINE_FIRST_PERIODS * period, estimate,
                                                                   ONLINE_CONFIRM))
-
-
-def law_force_lookup(controller: str | None) -> str:
-    """The force lookup of a flutter test with ``controller`` (a suite name, a file, "none" or
-    None): ``deadzone-inverse`` with a control law, ``amplitude`` (the thesis's) without one.
-    A suppression law's commands near the flutter speed are tenths of a newton, buried in the
-    accelerometer noise: the amplitude curves' inverse scales them by the first grid segment's
-    slope into the deadzone (on the rig the coil force followed FS-LQG's command with a slope
-    of 0.47-0.66, README), so the law would run at about half its design gain."""
-    return "amplitude" if controller in (None, "none") else "deadzone-inverse"
 
 
 def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: float, volts: np.ndarray, interlock=None,
@@ -431,6 +367,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     predicted = {"p-rfa": watched, "p-k": p_k.first, "p-rfa wing": next((c for c in p_rfa.crossings if not c.name.startswith("suspension")
                                                                           and c.kind == "flutter"), None)}
     partner = _partner_mode(p_rfa, watched)
+    partner_name = None if partner is None else p_rfa.names[partner]
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
     design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
         controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
@@ -442,16 +379,27 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         p_part = None if partner is None else root_at(tm, density, U, p_rfa, partner)
         f_burst = abs(p_pre.imag) / (2 * np.pi)
         burst_s = BURST_CYCLES / f_burst
-        n = int(round((burst_s + decay_s) * 500))
+        # The margin's partner gets its own burst and free-decay window first, in the open loop at
+        # subcritical speeds only (where the margin is computed): other runs are excited as before.
+        block = partner_block(p_part, p_pre) if (p_part is not None and law is None
+                                                 and U <= SUBCRITICAL_FRACTION * watched.speed * (1 + SPEED_ROUNDING)) else None
+        t0 = 0.0 if block is None else block[2]
+        n = int(round((t0 + burst_s + decay_s) * 500))
         volts = np.zeros((n, 2))
+        if block is not None:
+            pb = signals.sine_dwell(block[0], BURST_V, frequency_hz=abs(p_part.imag) / (2 * np.pi))
+            if antisymmetric(partner_name):
+                pb[:, 1] *= -1
+            volts[:len(pb)] = pb
         b = signals.sine_dwell(burst_s, BURST_V, frequency_hz=f_burst)
         if antisymmetric(watched.name):
             b[:, 1] *= -1
-        volts[:len(b)] = b
+        i0 = int(round(t0 * 500))
+        volts[i0:i0 + len(b)] = b
         ctrl = law
         floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
         p_watch = p_pre if law is None else closed_loop_root(em, float(U), density, law, p_pre)
-        limits = flutter_interlock(burst_s, p_watch, floor_m=floor)
+        limits = flutter_interlock(t0 + burst_s, p_watch, floor_m=floor)
         if mode == "truth":
             hook = tunnel.WindTunnel(tm, float(U), density, hold=hold, record_segments=record is not None)
             rig_ = experiment.Rig(article, physics_hook=hook, interlock=limits, force_lookup=lookup)
@@ -464,17 +412,21 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
                 "wind_tunnel_mode": mode, "run_name": name, **({"aero_load_hold": hold} if mode == "truth" else {}),
                 "encoder_noise_floor_m": None if floor is None else [float(x) for x in floor],
-                "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)]}
+                "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)], "watched_burst_start_s": t0,
+                **({} if p_part is None else {"partner_root_1_s": [float(p_part.real), float(p_part.imag)]}),
+                **({} if block is None else {"partner_burst_s": block[0], "partner_window_s": [block[0], block[2]]})}
         run = rig_.run(volts, ctrl, n / 500, seed=seed, metadata=meta)
         tare = run.tare["encoder_m"].data
         enc = run["encoder_m"] - tare.mean(axis=0) if len(tare) else run["encoder_m"]
-        start = int(round((burst_s + 1.0) * 500))
+        start = int(round((t0 + burst_s + 1.0) * 500))
         ident = identify_decay(enc, run.sample_rate_hz, start, p_watch, p_partner=p_part)
         if ident is None:  # a short record (stopped early): from mid-burst
-            ident = identify_decay(enc, run.sample_rate_hz, int(round(burst_s * 250)), p_watch, p_partner=p_part)
+            ident = identify_decay(enc, run.sample_rate_hz, int(round((t0 + burst_s / 2) * 500)), p_watch, p_partner=p_part)
+        if ident is not None and block is not None:
+            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole))
         if floor is not None and ident is not None:
-            g = envelope_growth(enc, int(round(burst_s * 500)), int(round(2 * np.pi / abs(p_watch.imag) * 500)), floor)
-            ident = None if g is None else dataclasses.replace(ident, growth_rate=g, damping_ratio=-g / abs(ident.pole))
+            g = envelope_growth(enc, int(round((t0 + burst_s) * 500)), int(round(2 * np.pi / abs(p_watch.imag) * 500)), floor)
+            ident = None if g is None else replace(ident, growth_rate=g, damping_ratio=-g / abs(ident.pole))
         if not run.ok:
             status = "stopped by the interlock" + (" (growing response)" if "growing response" in run.status else "")
         elif ident is None:
@@ -514,7 +466,7 @@ def _nominal_model(setup: ironbird.FlutterSetup) -> emulation.EmulationModel:
 
 
 def _predictions(results: list[SpeedResult], v_pre: float, density: float) -> dict[str, float | None]:
-    sub = [r for r in results if r.status == "decaying" and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + 1e-9)]
+    sub = [r for r in results if r.status == "decaying" and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + SPEED_ROUNDING)]
     speeds = [r.speed for r in sub]
     out = {"pre-test p-method (rfa)": v_pre,
            "tunnel: growth-rate zero crossing": tunnel_crossing([r.speed for r in results], [r.growth_rate for r in results],
@@ -526,7 +478,7 @@ def _predictions(results: list[SpeedResult], v_pre: float, density: float) -> di
     # The same margin on the pre-test model's own roots at the same speeds: the method's error
     # apart from the identification's.
     model = [(r.speed, zimmerman_weissenburger(r.predicted, r.predicted_partner)) for r in results
-             if r.predicted_partner is not None and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + 1e-9)]
+             if r.predicted_partner is not None and r.speed <= SUBCRITICAL_FRACTION * v_pre * (1 + SPEED_ROUNDING)]
     out["flutter margin on the pre-test roots (same speeds)"] = (
         predict_margin([s for s, _ in model], [f for _, f in model], density) if len(model) >= 3 else None)
     return out

@@ -50,7 +50,7 @@ from typing import Callable
 
 import numpy as np
 
-from rig.aero import suppression, wind_tunnel as wt
+from rig.aero import law_on, suppression, wind_tunnel as wt
 from rig.campaign import driver, executor, runs
 from rig.campaign.flutter_search import (CROSSING, DESIGN_LIMIT, FIRST_PAIR, JUST_ABOVE, MAX_FACTOR, MAX_RUNS,  # noqa: F401 - the campaign's names
     MAX_STEP, MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, Series, speed_of)
@@ -320,7 +320,7 @@ def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: 
     ctrl = inputs.controllers[series.controller]
     pt = {"kind": "wind-tunnel point", "config": series.config, "configuration": inputs.configurations[series.config],
           "mode": series.mode, "controller": series.controller, "controller_digest": ctrl["digest"], "speed_m_s": float(speed),
-          "decay_s": float(spec.decay_s), "seed": int(spec.seed), "force_lookup": wt.law_force_lookup(series.controller),
+          "decay_s": float(spec.decay_s), "seed": int(spec.seed), "force_lookup": law_on.law_force_lookup(series.controller),
           **({} if series.controller == OPEN_LOOP else {"law_verdict": LAW_VERDICT}),
           "parameters_digest": inputs.parameters_digest,
           "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION}
