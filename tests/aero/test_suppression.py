@@ -122,8 +122,9 @@ def test_fs_hinf_stabilises_the_model_above_its_flutter_speed(emulation_model):
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["FS-LQG", "FS-Hinf"])
 def test_suppression_on_the_rig_decays_at_1p2_times_the_open_loop_flutter_speed(tmp_path, law):
-    """The laws' stable window: the tunnel run at 1.2 V_f (configuration 0, truth) decays. Not the
-    issue's +20 % floor: both laws grow just above V_f on the rig (README, Active flutter suppression)."""
+    """Both laws decay at 1.2 V_f on the rig (configuration 0, truth), their commands through the
+    deadzone inverse and the run judged above the law's noise floor (README, Active flutter
+    suppression: the campaign's search is what finds the flutter speeds)."""
     from rig.aero import wind_tunnel as wt
 
     v_f = 31.13  # the p-method's first crossing, configuration 0 (README, The article in air)

@@ -168,10 +168,9 @@ def test_full_flutter_campaign_every_series_found_and_the_open_loop_on_the_p_met
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 17's targets, unmet (README, the flutter campaign): FS-LQG in the dry wind tunnel "
-                   "gains +0.4, +2.3, -0.9 % in configurations 0, 2, 6 (and FS-LQG-nominal, the same law, in 0); "
-                   "FS-LQG-nominal +0.1 % in configuration 3 (truth); "
-                   "the emulated open loop +3.17 % in configuration 0")
+@pytest.mark.xfail(strict=True, reason="issue 17's targets, unmet (README, Active flutter suppression): FS-Hinf +0.3 % "
+                   "in configuration 3 (truth); FS-LQG established only to +16.4 % in configuration 0 (emulated); "
+                   "the emulated open loop of configuration 5 5.6 % below the truth by this search")
 def test_issue_targets_suppression_20_percent_and_emulation_3_percent(full_campaign):
     _, rows = full_campaign
     idx = {(r["config"], r["mode"], r["controller"]): r for r in rows}
