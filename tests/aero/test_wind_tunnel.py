@@ -167,48 +167,47 @@ def test_flutter_interlock_stops_a_growing_free_decay_and_not_a_beating_stable_o
     assert len(mon.growth.rates) > 8 and all(g < 0 for _, g in mon.growth.rates), mon.growth.rates
 
 
+FLOOR = np.full(4, 1e-4)  # m RMS per encoder: a law's noise floor, for the synthetic records below
+
+
+def law_on_record(seconds: float, seed: int):
+    """(t s, samples per 0.7 Hz period, enc): enc(x) puts the motion x (n,) m on the four
+    encoders in a pendulum-like pattern with the floor's white noise on top."""
+    rate = 500.0
+    t = np.arange(int(seconds * rate)) / rate
+    rng = np.random.default_rng(seed)
+
+    def enc(x):
+        return x[:, None] * np.array([1.0, 0.8, 1.0, 0.8]) + FLOOR * rng.standard_normal((len(t), 4))
+
+    return t, int(round(rate / 0.7)), enc
+
+
 def test_with_a_law_on_estimates_count_only_above_the_noise_floor_and_while_not_shrinking():
     """``estimate_counts`` on synthetic encoders (0.7 Hz, four channels): without a floor every
     estimate counts; with a floor, not at the floor, not while the response shrinks (two
     decaying roots 0.026 Hz apart, the closed loop's regulator and estimator poles), but a
     growing response above the floor counts."""
-    rate, f = 500.0, 0.7
-    n_p = int(round(rate / f))
-    t = np.arange(int(12 * rate)) / rate
-    rng = np.random.default_rng(2)
-    floor = np.full(4, 1e-4)
-
-    def enc(x):
-        return x[:, None] * np.array([1.0, 0.8, 1.0, 0.8]) + floor * rng.standard_normal((len(t), 4))
-
+    t, n_p, enc = law_on_record(12, 2)
     at_floor = enc(np.zeros(len(t)))
     beating = enc(1e-3 * (np.exp(-0.05 * t) * np.sin(2 * np.pi * 0.696 * t) + np.exp(-0.1 * t) * np.sin(2 * np.pi * 0.670 * t)))
-    growing = enc(5e-4 * np.exp(0.03 * t) * np.sin(2 * np.pi * f * t))
+    growing = enc(5e-4 * np.exp(0.03 * t) * np.sin(2 * np.pi * 0.7 * t))
     assert law_on.estimate_counts(at_floor, n_p, None)
-    assert not law_on.estimate_counts(at_floor, n_p, floor)
-    assert not law_on.estimate_counts(beating, n_p, floor)
-    assert law_on.estimate_counts(growing, n_p, floor)
+    assert not law_on.estimate_counts(at_floor, n_p, FLOOR)
+    assert not law_on.estimate_counts(beating, n_p, FLOOR)
+    assert law_on.estimate_counts(growing, n_p, FLOOR)
 
 
 def test_envelope_growth_above_the_floor():
     """A law-on run's rate from its envelope: a decay to the floor is decaying (its floor entry
     bounds it), a growth above the floor is growing at about its rate, a decay that starts
     inside the floor holds none."""
-    rate, f = 500.0, 0.7
-    n_p = int(round(rate / f))
-    t = np.arange(int(20 * rate)) / rate
-    rng = np.random.default_rng(4)
-    floor = np.full(4, 1e-4)
-
-    def enc(x):
-        return x[:, None] * np.array([1.0, 0.8, 1.0, 0.8]) + floor * rng.standard_normal((len(t), 4))
-
-    g = law_on.envelope_growth(enc(2e-3 * np.exp(0.03 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor)
-    assert g == pytest.approx(0.03, abs=0.01)
-    g = law_on.envelope_growth(enc(2e-3 * np.exp(-0.1 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor)
-    assert g == pytest.approx(-0.1, abs=0.03)
-    assert law_on.envelope_growth(enc(2e-3 * np.exp(-2.0 * t) * np.sin(2 * np.pi * f * t)), 0, n_p, floor) < -0.5
-    assert law_on.envelope_growth(enc(1e-4 * np.sin(2 * np.pi * f * t)), 0, n_p, floor) is None
+    t, n_p, enc = law_on_record(20, 4)
+    sine = np.sin(2 * np.pi * 0.7 * t)
+    assert law_on.envelope_growth(enc(2e-3 * np.exp(0.03 * t) * sine), 0, n_p, FLOOR) == pytest.approx(0.03, abs=0.01)
+    assert law_on.envelope_growth(enc(2e-3 * np.exp(-0.1 * t) * sine), 0, n_p, FLOOR) == pytest.approx(-0.1, abs=0.03)
+    assert law_on.envelope_growth(enc(2e-3 * np.exp(-2.0 * t) * sine), 0, n_p, FLOOR) < -0.5
+    assert law_on.envelope_growth(enc(1e-4 * sine), 0, n_p, FLOOR) is None
 
 
 def test_era_recovers_a_damped_pair():
