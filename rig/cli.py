@@ -3,7 +3,14 @@
 from __future__ import annotations
 
 import importlib
+import os
 import sys
+
+# One BLAS thread per process unless the user says otherwise, set before numpy loads: the rig's
+# matrices are small (a 96 x 96 eigenvalue solve at most), and two BLAS threads against another
+# process on a 2-core machine made such a solve 35x slower (README, Speed). Dask and process
+# workers inherit it. Results do not depend on it.
+BLAS_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 COMMANDS = {
     "modal-survey": ("rig.experiments.modal_survey", "modal survey per configuration vs the measured frequencies"),
@@ -33,6 +40,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"\nerror: unknown command {argv[0]!r}", file=sys.stderr)
             return 2
         return 0
+    for var in BLAS_THREAD_VARS:
+        os.environ.setdefault(var, "1")
     module = importlib.import_module(COMMANDS[argv[0]][0])
     return module.main(argv[1:])
 

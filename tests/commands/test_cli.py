@@ -1,6 +1,7 @@
 """The ironbird command and its modal-survey subcommand."""
 
 import csv
+import types
 
 import pytest
 
@@ -91,3 +92,24 @@ def test_every_entry_point_resolves():
         assert callable(getattr(rig, name)), name
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         rig.nope
+
+
+def _run_with_fake_command(monkeypatch):
+    seen = {}
+
+    def fake_main(argv):
+        import os
+        seen.update({var: os.environ.get(var) for var in cli.BLAS_THREAD_VARS})
+        return 0
+
+    monkeypatch.setattr(cli.importlib, "import_module", lambda name: types.SimpleNamespace(main=fake_main))
+    assert cli.main(["bench"]) == 0
+    return seen
+
+
+def test_the_command_runs_blas_on_one_thread_unless_told(monkeypatch):
+    for var in cli.BLAS_THREAD_VARS:
+        monkeypatch.delenv(var, raising=False)
+    assert _run_with_fake_command(monkeypatch) == {var: "1" for var in cli.BLAS_THREAD_VARS}
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    assert _run_with_fake_command(monkeypatch)["OMP_NUM_THREADS"] == "2"
