@@ -1,6 +1,6 @@
 """Benchmark: bare physics stepping against the rig's open- and closed-loop experiments.
 
-    ironbird bench [--config N] [--duration S] [--seed K] [--repeat R] [--timestep S]
+    ironbird bench [--config N] [--duration S] [--seed K] [--repeat R] [--timestep S] [--mass-scaling]
 
 On one model (the article with the rig's stiction applied), measures
 - bare ``mj_step`` throughput: one call of nstep = all the steps, and a Python loop of
@@ -25,6 +25,10 @@ Each as physics steps per second, real-time factor (simulated s per CPU s, tare 
 cost ratio to bare stepping (time per physics step / bare's), in CPU time (``time.process_time``,
 best of ``--repeat``: every row runs on one thread, and CPU time is the least disturbed by other
 load on a shared machine). Goal: closed loop <= 1.5x.
+
+``--mass-scaling``: the same rows on the article built with selective mass scaling
+(``rig.model.mass_scaling``) at a 0.5 ms step (or ``--timestep``), the loop's computational delay
+one physics step as always (0.5 ms then); the air rows are left out.
 
 ``--step-candidates``: instead, the candidates for a cheaper physics step side by side
 (``rig.analysis.step_benchmark``): CPU time per step, real-time factor and ratio to the committed
@@ -52,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeat", type=int, default=3, help="best of this many timings per row (default 3)")
     p.add_argument("--timestep", type=float, default=None, help="override the physics step (s; default the parameter file's)")
     p.add_argument("--wind-tunnel", type=float, default=25.0, help="air speed of the wind-tunnel rows (m/s, default 25; 0: no such rows)")
+    p.add_argument("--mass-scaling", action="store_true",
+                   help="build with selective mass scaling at a 0.5 ms step (or --timestep); no air rows")
     p.add_argument("--step-candidates", action="store_true", help="measure the physics-step candidates instead (speed and fidelity)")
     return p
 
@@ -95,7 +101,10 @@ def main(argv: list[str] | None = None) -> int:
     from rig.model.build import build_article
 
     prm = params.load()
-    if args.timestep is not None:
+    if args.mass_scaling:
+        prm = prm.replace({("simulation", "mass_scaling"): 1, ("simulation", "timestep"): args.timestep or 0.0005})
+        args.wind_tunnel = 0.0
+    elif args.timestep is not None:
         prm = prm.replace({("simulation", "timestep"): args.timestep})
     try:
         config = configurations.get(configurations.load_all(prm), args.config)
@@ -103,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     article = build_article(prm, config)
-    rig = experiment.Rig(article)
+    rig = experiment.Rig(article)  # its computational delay: one physics step, whatever the step
     m = rig.model
     samples = rig.n_tare + int(round(args.duration * rig.rate_hz))
     steps = samples * rig.substeps

@@ -2,7 +2,8 @@
 
 Every candidate is the article of one configuration stepped some other way: a solver or Jacobian
 setting, disable flags, sensors evaluated only where the DAQ reads them, fewer modal-damper
-wraps, another integrator or a longer step. For each, in one process and interleaved (so the
+wraps, another integrator, a longer step, or a longer step with selective mass scaling
+(``rig.model.mass_scaling``). For each, in one process and interleaved (so the
 machine's other load falls on all of them alike):
 
 - speed: CPU time per 0.25 ms of simulated time (``time.process_time``, the least disturbed by
@@ -53,6 +54,10 @@ class Candidate:
     wing_segments: int | None = None
 
 
+# rig.model.mass_scaling's armature on the stiffest joints, built for a 0.5 ms step (the builder
+# checks the step and tunes the modal dampers on the scaled model).
+MASS_SCALED_HALF_MS = {("simulation", "mass_scaling"): 1, ("simulation", "timestep"): 0.0005}
+
 CANDIDATES = (
     Candidate("committed: Euler 0.25 ms, Newton, auto (dense) Jacobian, no warmstart", {}, {}),
     Candidate("warmstart on (before)", {"enable": D.mjDSBL_WARMSTART}, {}),
@@ -71,6 +76,8 @@ CANDIDATES = (
     Candidate("implicitfast 0.5 ms", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}, {}),
     Candidate("discrete 0.5 ms (implicit stiffness)", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_DISCRETE}, {}),
     Candidate("8 wing segments (not recalibrated), 0.25 ms", {}, {}, wing_segments=8),
+    Candidate("selective mass scaling, Euler 0.5 ms", {}, MASS_SCALED_HALF_MS),
+    Candidate("selective mass scaling, Euler 0.5 ms, eulerdamp off", {"disable": D.mjDSBL_EULERDAMP}, MASS_SCALED_HALF_MS),
 )
 
 

@@ -8,8 +8,8 @@ substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of
 2. computes the four outputs: disturbance volts on the gust pair (a precomputed signal, or a
    function of what was just measured), control volts on the aileron pair from an optional
    discrete-time controller,
-3. writes the outputs ``delay_s`` after the inputs they were computed from (default
-   ``rig.hardware.daq.COMPUTE_DELAY_S``, one physics step: the real-time target writes its result in the
+3. writes the outputs ``delay_s`` after the inputs they were computed from (default one physics
+   step, ``rig.hardware.daq.COMPUTE_DELAY_S`` at the parameter file's step: the real-time target writes its result in the
    same tick, after its execution time), each held until the next is written (zero-order hold),
 4. converts volts to voice-coil force with the drive chain and steps the physics.
 
@@ -97,7 +97,7 @@ class Rig:
     ``force_lookup``: how a controller's commands in N become volts (``FORCE_LOOKUPS``).
     """
 
-    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float = daq.COMPUTE_DELAY_S,
+    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float | None = None,
                  actuator_calibration=None, interlock: Interlock | None = None, tare_s: float = TARE_S,
                  noise_cov_v2: np.ndarray | None = None, pose_rate_hz: float = POSE_RATE_HZ, physics_hook=None,
                  force_lookup: str = "amplitude"):
@@ -118,6 +118,8 @@ class Rig:
         self.substeps = int(round(self.dt / h))
         if self.substeps < 1 or not math.isclose(self.substeps * h, self.dt, rel_tol=1e-9):
             raise RigInputError(f"physics step {h} s does not divide the DAQ sample period {self.dt} s")
+        if delay_s is None:  # one physics step, as rig.hardware.daq.COMPUTE_DELAY_S is at the parameter file's step
+            delay_s = h
         steps = delay_s / h if isinstance(delay_s, (int, float)) and math.isfinite(delay_s) else -1.0
         if steps < 0 or abs(steps - round(steps)) > 1e-6:
             raise RigInputError(f"computational delay of {delay_s!r} s: must be a non-negative multiple of "

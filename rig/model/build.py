@@ -165,6 +165,23 @@ def check_step_stability(modes: modal.Modes, timestep: float) -> None:
             f"shorten [simulation] timestep or coarsen the discretisation")
 
 
+def add_selective_armature(spec: mujoco.MjSpec, model: mujoco.MjModel, qpos: np.ndarray) -> mujoco.MjModel:
+    """Armature on the stiffest elastic joints (``rig.model.mass_scaling``) until the stiffest mode
+    meets the step's bound w h <= STABLE_WH; the recompiled model. Armature carries no weight,
+    so the equilibrium ``qpos`` stands."""
+    from rig.model import linear, mass_scaling
+
+    M = linear.mass_matrix(model, qpos)
+    K, _ = linear.stiffness_damping(model, qpos)
+    cap_hz = STABLE_WH / (2 * np.pi * model.opt.timestep)
+    armature = mass_scaling.selective_armature(M, K, modal.elastic_dofs(model), cap_hz)
+    for j in range(model.njnt):
+        a = float(armature[model.jnt_dofadr[j]])
+        if a > 0:
+            spec.joint(model.joint(j).name).armature += a
+    return spec.compile()
+
+
 def article_from_files(config_id: int, parameters=None, configurations=None) -> ArticleModel:
     """The article in configuration ``config_id``, from a parameter and a configuration file
     (default: the models' own, ``rig.paths``), validated, settled, aligned and damped."""
@@ -200,6 +217,8 @@ def build_article(params: Parameters, config: Configuration, wing_segments: int 
 
     add_foot_dampers(spec, model, q, params)
     model = spec.compile()
+    if params["simulation"]["mass_scaling"]:
+        model = add_selective_armature(spec, model, q)
     modes = modal.normal_modes(model, q)
     check_step_stability(modes, model.opt.timestep)
     if damping:

@@ -62,6 +62,11 @@ def _joint_groups(model: mujoco.MjModel) -> dict[str, np.ndarray]:
     return {k: np.array(v, dtype=int) for k, v in groups.items()}
 
 
+def elastic_dofs(model: mujoco.MjModel) -> np.ndarray:
+    """The structure's elastic dofs (wing bending and torsion, fuselage), sorted."""
+    return np.sort(np.concatenate(list(_joint_groups(model).values())))
+
+
 def site_vertical_jacobian(model: mujoco.MjModel, qpos: np.ndarray, sites=ACCELEROMETERS) -> np.ndarray:
     """(len(sites), nv): vertical (wing-normal) displacement of each site per unit dof."""
     data = mujoco.MjData(model)

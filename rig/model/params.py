@@ -47,7 +47,7 @@ SCHEMA: dict[str, dict[str, str]] = {
         "gust_chord_fraction": "1", "aileron_span_fraction": "1", "aileron_chord_fraction": "1",
     },
     "accelerometer": {"edge_inset": "m"},
-    "simulation": {"timestep": "s", "modal_damper_floor": "1", "solver_warmstart": "1"},
+    "simulation": {"timestep": "s", "modal_damper_floor": "1", "solver_warmstart": "1", "mass_scaling": "1"},
 }
 INTEGER_ENTRIES = {("wing", "segments"), ("fuselage", "segments")}
 FRACTION_ENTRIES = {
@@ -60,7 +60,7 @@ SIGNED_ENTRIES = {("fuselage", "centre_ballast_x")}
 MAY_BE_ZERO = {
     ("wing", "joint_damping_ratio"), ("wing", "tip_pod_mass"), ("wing", "edge_flange"), ("fuselage", "nose_ballast"),
     ("fuselage", "centre_ballast"), ("tail", "ballast"), ("suspension", "spring_damping"), ("suspension", "foot_lateral_damping"),
-    ("stinger", "axial_damping"), ("stinger", "armature_damping"), ("simulation", "solver_warmstart"),
+    ("stinger", "axial_damping"), ("stinger", "armature_damping"), ("simulation", "solver_warmstart"), ("simulation", "mass_scaling"),
 }
 
 

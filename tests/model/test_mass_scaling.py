@@ -1,0 +1,59 @@
+"""Selective mass scaling: the armature that lets the article step at 0.5 ms, and what it costs."""
+
+import numpy as np
+import pytest
+
+from rig.analysis.survey import survey
+from rig.experiment import Rig
+from rig.model import linear, mass_scaling, modal
+from rig.model.build import STABLE_WH, StepStabilityError, build_article
+
+HALF_MS = {("simulation", "timestep"): 0.0005}
+
+
+@pytest.fixture(scope="module")
+def scaled(prm, configs):
+    return build_article(prm.replace({**HALF_MS, ("simulation", "mass_scaling"): 1}), configs[0])
+
+
+def test_a_half_millisecond_step_needs_it(prm, configs):
+    with pytest.raises(StepStabilityError, match="stiffest mode"):
+        build_article(prm.replace(HALF_MS), configs[0])
+
+
+def test_the_armature_sits_on_elastic_joints_and_meets_the_step_bound(scaled):
+    m, q = scaled.model, scaled.qpos_eq
+    loaded = np.flatnonzero(m.dof_armature > 0)
+    assert len(loaded) > 0 and set(loaded) <= set(modal.elastic_dofs(m))
+    f = modal.normal_modes(m, q).frequencies_hz
+    assert 2 * np.pi * f[-1] * m.opt.timestep <= STABLE_WH
+    A = linear.as_stepped_transition(m, q)
+    assert np.max(np.abs(np.linalg.eigvals(A))) <= 1 + 1e-9
+
+
+def test_the_table_modes_move_by_euler_s_own_error_only(prm, configs, scaled):
+    base = survey(build_article(prm, configs[0]))
+    rows = survey(scaled)
+    df = max(abs(r.frequency_hz / b.frequency_hz - 1) for r, b in zip(rows, base))
+    dz = max(abs(r.damping_ratio / b.damping_ratio - 1) for r, b in zip(rows, base))
+    assert df < 1e-3 and dz < 2e-3  # the modal dampers are tuned on the scaled model
+
+
+def test_the_greedy_rule_keeps_the_low_modes(scaled, prm, configs):
+    m0 = build_article(prm, configs[0], damping=False)
+    M = linear.mass_matrix(m0.model, m0.qpos_eq)
+    K, _ = linear.stiffness_damping(m0.model, m0.qpos_eq)
+    a = mass_scaling.selective_armature(M, K, modal.elastic_dofs(m0.model), 560.0)
+    f0 = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(M, K)).real)) / (2 * np.pi)
+    f1 = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(M + np.diag(a), K)).real)) / (2 * np.pi)
+    f0, f1 = np.sort(f0), np.sort(f1)
+    assert f0[-1] > 800 and f1[-1] <= 560
+    low = (f0 > 1) & (f0 < 60)
+    assert np.max(np.abs(f1[low] / f0[low] - 1)) < 1e-3
+    with pytest.raises(mass_scaling.MassScalingError, match="above the kept band"):
+        mass_scaling.selective_armature(M, K, modal.elastic_dofs(m0.model), 50.0)
+
+
+def test_the_loop_delay_is_one_physics_step_by_default(scaled, prm, configs):
+    assert Rig(scaled).delay_s == pytest.approx(0.0005)
+    assert Rig(build_article(prm, configs[0])).delay_s == pytest.approx(0.00025)
