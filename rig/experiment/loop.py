@@ -73,6 +73,14 @@ FORCE_LOOKUPS = ("amplitude", "deadzone-inverse")
 ROLLOUT_CHUNK_S = 1.0  # open-loop physics rolled out this much at a time (memory, early abort)
 
 
+def was_reset(time_s, expected_s, h: float):
+    """True where MuJoCo's clock (s) lies behind the expected time (s): mj_resetData sets it back
+    to 0 on an unstable step. The tolerance is half a physics step ``h``: MuJoCo adds h to its
+    clock every step while the loop counts whole samples, and the two sums part by rounding (1e-9 s
+    after about 119 s at 0.25 ms), which a fixed 1e-9 s tolerance read as a reset."""
+    return np.asarray(time_s) < np.asarray(expected_s) - 0.5 * h
+
+
 class _Abort(Exception):
     pass
 
@@ -370,7 +378,7 @@ class Rig:
                     opt.disableflags = flags
                     mujoco.mj_step(m, data)
                 t_end += nstep * h
-                if data.time < t_end - 1e-9:
+                if was_reset(data.time, t_end, h):
                     raise _Abort(f"MuJoCo reset the unstable simulation {_when((j - n_tare) * self.dt)}")
                 if progress is not None and j % 500 == 0:
                     progress(j, total)
@@ -436,7 +444,7 @@ class Rig:
             sens[j0 + 1:j1 + 1] = sd[nstep - 1::nstep]
             qpos[j0 + 1:j1 + 1] = st[nstep - 1::nstep, self.qpos_slice]
             expect = t0 + h * np.arange(j0 * nstep + 1, j1 * nstep + 1)
-            reset = st[:, 0] < expect - 1e-9
+            reset = was_reset(st[:, 0], expect, h)
             bad = np.flatnonzero(reset | ~np.isfinite(st).all(axis=1) | ~np.isfinite(sd).all(axis=1))
             if bad.size:
                 usable = j0 + int(bad[0]) // nstep + 1  # the sample whose physics failed is kept

@@ -635,3 +635,19 @@ def test_growing_response_rule_stops_on_confirmed_positive_estimates():
             experiment.GrowingResponse(**args)
     with pytest.raises(experiment.RigInputError, match="growth"):
         experiment.Interlock(growth=2.0)
+
+
+def test_a_long_run_is_not_read_as_a_reset():
+    # MuJoCo adds h per step, the loop counts samples: the two clocks part by rounding (by 1e-9 s
+    # after about 119 s at 0.25 ms, where a 120 s run at 25 m/s once stopped as "reset"); a real
+    # reset sets the clock back to 0.
+    from rig.experiment.loop import was_reset
+
+    h, t_mujoco, t_loop, flagged = 0.00025, 0.0, 0.0, False
+    for _ in range(150 * 500):  # 150 s of samples
+        for _ in range(8):
+            t_mujoco += h
+        t_loop += 8 * h
+        flagged |= bool(was_reset(t_mujoco, t_loop, h))
+    assert abs(t_mujoco - t_loop) > 1e-9 and not flagged
+    assert was_reset(0.0, t_loop, h) and was_reset(np.array([t_loop, 0.0]), np.array([t_loop, t_loop]), h).tolist() == [False, True]
