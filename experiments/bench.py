@@ -28,7 +28,7 @@ load on a shared machine). Goal: closed loop <= 1.5x.
 
 ``--mass-scaling``: the same rows on the article built with selective mass scaling
 (``rig.model.mass_scaling``) at a 0.5 ms step (or ``--timestep``), the loop's computational delay
-one physics step as always (0.5 ms then); the air rows are left out.
+the hardware's 0.25 ms as always (the step it falls in takes the mean force); no air rows.
 
 ``--step-candidates``: instead, the candidates for a cheaper physics step side by side
 (``rig.analysis.step_benchmark``): CPU time per step, real-time factor and ratio to the committed
@@ -112,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     article = build_article(prm, config)
-    rig = experiment.Rig(article)  # its computational delay: one physics step, whatever the step
+    rig = experiment.Rig(article)
     m = rig.model
     samples = rig.n_tare + int(round(args.duration * rig.rate_hz))
     steps = samples * rig.substeps

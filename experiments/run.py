@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frequency", type=float, default=5.3, help="sine-dwell frequency (Hz, default 5.3, 1st bending)")
     p.add_argument("--step-time", type=float, default=0.1, help="step instant (s, default 0.1)")
     p.add_argument("--delay-ms", type=float, default=daq.COMPUTE_DELAY_S * 1e3,
-                   help=f"computational delay from input sampling to output update (ms, a multiple of the physics step; "
+                   help=f"computational delay from input sampling to output update (ms; between two physics steps, the step it falls in takes the mean force; "
                         f"default {daq.COMPUTE_DELAY_S * 1e3:g}, the real-time target's execution time, see rig.hardware.daq)")
     p.add_argument("--actuator-calibration", type=Path, default=None,
                    help="actuator_lookup.json from ironbird calibrate-actuators (default: the units' nominal curves)")

@@ -8,8 +8,9 @@ substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of
 2. computes the four outputs: disturbance volts on the gust pair (a precomputed signal, or a
    function of what was just measured), control volts on the aileron pair from an optional
    discrete-time controller,
-3. writes the outputs ``delay_s`` after the inputs they were computed from (default one physics
-   step, ``rig.hardware.daq.COMPUTE_DELAY_S`` at the parameter file's step: the real-time target writes its result in the
+3. writes the outputs ``delay_s`` after the inputs they were computed from (default
+   ``rig.hardware.daq.COMPUTE_DELAY_S``, one physics step at the parameter file's step; a delay
+   between two steps gives that step the mean force: the real-time target writes its result in the
    same tick, after its execution time), each held until the next is written (zero-order hold),
 4. converts volts to voice-coil force with the drive chain and steps the physics.
 
@@ -105,7 +106,7 @@ class Rig:
     ``force_lookup``: how a controller's commands in N become volts (``FORCE_LOOKUPS``).
     """
 
-    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float | None = None,
+    def __init__(self, article: ArticleModel, *, hardware_seed: int = 0, delay_s: float = daq.COMPUTE_DELAY_S,
                  actuator_calibration=None, interlock: Interlock | None = None, tare_s: float = TARE_S,
                  noise_cov_v2: np.ndarray | None = None, pose_rate_hz: float = POSE_RATE_HZ, physics_hook=None,
                  force_lookup: str = "amplitude"):
@@ -126,15 +127,17 @@ class Rig:
         self.substeps = int(round(self.dt / h))
         if self.substeps < 1 or not math.isclose(self.substeps * h, self.dt, rel_tol=1e-9):
             raise RigInputError(f"physics step {h} s does not divide the DAQ sample period {self.dt} s")
-        if delay_s is None:  # one physics step, as rig.hardware.daq.COMPUTE_DELAY_S is at the parameter file's step
-            delay_s = h
         steps = delay_s / h if isinstance(delay_s, (int, float)) and math.isfinite(delay_s) else -1.0
-        if steps < 0 or abs(steps - round(steps)) > 1e-6:
-            raise RigInputError(f"computational delay of {delay_s!r} s: must be a non-negative multiple of "
-                                f"the physics step {h:g} s")
-        # Whole samples of delay, and the substep of the sample at which the output is written.
-        self.delay, self.delay_substeps = divmod(int(round(steps)), self.substeps)
-        self.delay_s = float(round(steps) * h)
+        if steps < 0:
+            raise RigInputError(f"computational delay of {delay_s!r} s: must be a non-negative number of seconds")
+        whole = math.floor(steps + 1e-6)
+        # Whole samples of delay, the substep of the sample at which the output is written, and the
+        # fraction of that substep still under the previous output: a delay between two steps
+        # gives that substep the impulse-matched mean force (exact momentum over the step, the
+        # switch's timing to second order), so a longer step keeps the hardware's delay.
+        self.delay, self.delay_substeps = divmod(whole, self.substeps)
+        self.delay_fraction = 0.0 if steps - whole < 1e-6 else float(steps - whole)
+        self.delay_s = float((whole + self.delay_fraction) * h)
         self.hardware_seed = hardware_seed
         self.units = actuators.make_units(seed=hardware_seed)
         actuators.apply_stiction(self.model, self.units)
@@ -273,6 +276,7 @@ class Rig:
         m, sd, ctrl = self.model, data.sensordata, data.ctrl
         nstep, n_tare, dly, total = self.substeps, self.n_tare, self.delay, self.n_tare + n
         split = self.delay_substeps  # substeps of each sample still under the previous output
+        frac = self.delay_fraction  # of the next substep, under the previous output (mean force)
         f_prev = [0.0] * 4
         fi, ei = self.force_idx, self.encoder_idx
         # Channels as views where their indices are evenly spaced (MuJoCo's sensor order gives that):
@@ -354,7 +358,25 @@ class Rig:
                         raise _Abort(str(trip)) from None
                     if k % self.pose_every == 0:
                         rec.pose(k, data.qpos)
-                if hook is not None:
+                if frac and hook is None:  # the previous force, the mean over one step, then the new one
+                    opt.disableflags = quiet
+                    if split:
+                        ctrl[coil] = f_prev
+                        mujoco.mj_step(m, data, split)
+                    ctrl[coil] = [frac * a + (1.0 - frac) * b for a, b in zip(f_prev, f)]
+                    rest = nstep - split - 1
+                    if rest:
+                        mujoco.mj_step(m, data)
+                        ctrl[coil] = f
+                        if rest > 1:
+                            mujoco.mj_step(m, data, rest - 1)
+                    opt.disableflags = flags
+                    mujoco.mj_step(m, data)
+                    f_prev = f
+                elif frac:
+                    self._fractional_sample(hook, data, j * nstep, f_prev, f, split, frac, every, quiet, flags, hook_quiet)
+                    f_prev = f
+                elif hook is not None:
                     i0 = j * nstep
                     if hook_quiet:
                         opt.disableflags = quiet
@@ -386,6 +408,24 @@ class Rig:
                     observer.update(rec, k + 1)
         finally:
             opt.disableflags = flags  # the model is the rig's: leave its sensors on
+
+    def _fractional_sample(self, hook, data, i0: int, f_prev, f, split: int, frac: float, every: bool, quiet: int,
+                           flags: int, hook_quiet: bool) -> None:
+        """One sample's physics steps with a hook when the output is written ``frac`` into substep
+        ``split``: the previous force for ``split`` steps, the impulse-matched mean for one, then the
+        new one; with a hook that reads no sensors, sensors only on the last step."""
+        m, coil, nstep = self.model, _as_slice(self.coil_ids), self.substeps
+        mix = [frac * a + (1.0 - frac) * b for a, b in zip(f_prev, f)]
+        segments = [(force, count) for force, count in ((f_prev, split), (mix, 1), (f, nstep - split - 1)) if count]
+        i = i0
+        if hook_quiet:
+            m.opt.disableflags = quiet
+        for s, (force, count) in enumerate(segments):
+            data.ctrl[coil] = force
+            last = s == len(segments) - 1
+            self._hooked_steps(hook, data, i, count, every, flags if (hook_quiet and last) else None)
+            i += count
+        m.opt.disableflags = flags
 
     def _hooked_steps(self, hook, data, i0: int, count: int, every: bool, last_flags: int | None = None) -> None:
         """``count`` physics steps from step ``i0`` with the hook applied before each (``every``),
@@ -423,9 +463,14 @@ class Rig:
         ao = daq.quantize(wanted[:total])
         force = chain.run(ao) if total else np.zeros((0, 4))  # the same as per-sample chain.step
         ctrl = np.zeros((total * nstep, m.nu))
-        # Each sample's force reaches the coils ``delay_substeps`` into the sample.
-        split = self.delay_substeps
-        ctrl[split:, self.coil_ids] = np.repeat(force, nstep, axis=0)[:total * nstep - split]
+        # Each sample's force reaches the coils ``delay_substeps`` into the sample (with a fraction,
+        # that substep takes the impulse-matched mean of the previous force and the new one).
+        split, frac = self.delay_substeps, self.delay_fraction
+        shift = split + (1 if frac else 0)
+        ctrl[shift:, self.coil_ids] = np.repeat(force, nstep, axis=0)[:total * nstep - shift]
+        if frac and total:
+            prev = np.vstack([np.zeros((1, force.shape[1])), force[:-1]])
+            ctrl[np.arange(total) * nstep + split, self.coil_ids[:, None]] = (frac * prev + (1 - frac) * force).T
 
         state = np.empty(self.nstate)
         mujoco.mj_getState(m, data, state, self.state_spec)

@@ -290,8 +290,9 @@ def test_bad_inputs_refused(rig):
         experiment.load_controller("pid")
     with pytest.raises(experiment.RigInputError, match="computational delay of -0.001 s"):
         experiment.Rig(rig.article, delay_s=-0.001)
-    with pytest.raises(experiment.RigInputError, match=r"computational delay of 0.0001 s: must be a non-negative multiple"):
-        experiment.Rig(rig.article, delay_s=1e-4)
+    with pytest.raises(experiment.RigInputError, match=r"computational delay of nan s: must be a non-negative number"):
+        experiment.Rig(rig.article, delay_s=float("nan"))
+    assert experiment.Rig(rig.article, delay_s=1e-4).delay_fraction == pytest.approx(0.4)  # between two steps: the mean force
     with pytest.raises(experiment.RigInputError, match=r"force lookup 'linear': expected one of amplitude, deadzone-inverse"):
         experiment.Rig(rig.article, force_lookup="linear")
 
@@ -651,3 +652,47 @@ def test_a_long_run_is_not_read_as_a_reset():
         flagged |= bool(was_reset(t_mujoco, t_loop, h))
     assert abs(t_mujoco - t_loop) > 1e-9 and not flagged
     assert was_reset(0.0, t_loop, h) and was_reset(np.array([t_loop, 0.0]), np.array([t_loop, t_loop]), h).tolist() == [False, True]
+
+
+def test_a_delay_between_two_steps_gives_that_step_the_mean_force(rig):
+    # A longer physics step (selective mass scaling) keeps the hardware's delay this way: the
+    # substep in which the output changes takes the impulse-matched mean of the old and new force.
+    volts = signals.excitation("step", 0.3, 1.0)
+    h = rig.model.opt.timestep
+    for delay_s in (0.5 * h, 1 / RATE + 2.5 * h):
+        r = experiment.Rig(rig.article, delay_s=delay_s)
+        assert r.delay_fraction == pytest.approx(0.5) and r.delay_s == pytest.approx(delay_s)
+        fast, loop = r.run(volts, seed=1), r.run(volts, seed=1, rollout=False)
+        assert (fast.metadata["path"], loop.metadata["path"]) == ("rollout", "loop")
+        assert fast.metadata["compute_delay_s"] == pytest.approx(delay_s)
+        np.testing.assert_allclose(loop.poses_qpos, fast.poses_qpos, atol=1e-10)
+        np.testing.assert_allclose(loop["accel_in_s2"], fast["accel_in_s2"], atol=1e-9)
+        for every in (True, False):  # a physics hook that adds nothing takes the same steps
+            hooked = experiment.Rig(rig.article, delay_s=delay_s, physics_hook=_NullHook(every)).run(volts, seed=1)
+            np.testing.assert_allclose(hooked.poses_qpos, fast.poses_qpos, atol=1e-10)
+            np.testing.assert_allclose(hooked["accel_in_s2"], fast["accel_in_s2"], atol=1e-9)
+    r = experiment.Rig(rig.article, delay_s=0.5 * h)
+    run = r.run(volts, seed=1)
+    coil = np.vstack([np.zeros((r.n_tare, 4)), run["coil_force_n"]])
+    prev = np.vstack([np.zeros((1, 4)), coil[:-1]])
+    data, poses = r.article_data(), []
+    for s in range(len(coil)):
+        if s >= r.n_tare:
+            poses.append(data.qpos.copy())
+        for i in range(r.substeps):
+            data.ctrl[r.coil_ids] = 0.5 * (prev[s] + coil[s]) if i == 0 else coil[s]
+            mujoco.mj_step(r.model, data)
+    np.testing.assert_allclose(np.array(poses)[::r.pose_every], run.poses_qpos, atol=1e-8)
+
+
+class _NullHook:
+    reads_sensors = False
+
+    def __init__(self, every_substep: bool):
+        self.every_substep = every_substep
+
+    def reset(self, model, data):
+        data.qfrc_applied[:] = 0.0
+
+    def apply(self, model, data, i):
+        data.qfrc_applied[:] = 0.0

@@ -54,6 +54,8 @@ def test_the_greedy_rule_keeps_the_low_modes(scaled, prm, configs):
         mass_scaling.selective_armature(M, K, modal.elastic_dofs(m0.model), 50.0)
 
 
-def test_the_loop_delay_is_one_physics_step_by_default(scaled, prm, configs):
-    assert Rig(scaled).delay_s == pytest.approx(0.0005)
-    assert Rig(build_article(prm, configs[0])).delay_s == pytest.approx(0.00025)
+def test_the_loop_keeps_the_hardware_delay_at_the_longer_step(scaled, prm, configs):
+    r = Rig(scaled)
+    assert r.delay_s == pytest.approx(0.00025) and (r.delay_substeps, r.delay_fraction) == (0, pytest.approx(0.5))
+    r0 = Rig(build_article(prm, configs[0]))
+    assert r0.delay_s == pytest.approx(0.00025) and (r0.delay_substeps, r0.delay_fraction) == (1, 0.0)
