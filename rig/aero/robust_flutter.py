@@ -14,7 +14,10 @@ mode's damping ratio, as the LFT does (its damping channel scales 2 z_k w_k by 1
 LFT linearises (1 + U delta)^2 to 1 + 2 U delta; this module does not (no LFT is formed: the
 family is evaluated directly, so the linearisation buys nothing).
 
-Which modes carry a U: the modes named in ``U`` (the rest stay nominal). The caller chooses
+Which modes carry a U: the modes named in ``U`` (the rest stay nominal); ``U`` may instead be a
+family object (``member(delta)`` -> ``ModalBasis``, ``feasible(delta)``, ``bounds``, ``modes``,
+``coefficients``), such as ``rig.aero.bag_flutter.MatrixFamily`` (the bags' mass, damping and
+stiffness on the nominal modes), searched the same way over ``bounds`` (per delta). The caller chooses
 (``rig.campaign.flutter_margin``, ``[uncertainty] flutter_margin_U``): the thesis measured U on
 the six table modes only; the twin's rule adds the same definition fitted on its survey to the
 six suspension modes (``rig.analysis.mode_uncertainty.flutter_table``). A frequency-only delta is
@@ -122,6 +125,43 @@ def perturbed(basis: ModalBasis, U: Mapping[str, float], delta) -> ModalBasis:
                       basis.K * np.outer(s, s))
 
 
+@dataclass(frozen=True)
+class FrequencyFamily:
+    """The frequency-only family of the module text: w_k (1 + U_k delta_k), delta in [-1, 1] per mode."""
+
+    basis: ModalBasis
+    U: Mapping[str, float]
+    bounds: tuple[float, float] = (-1.0, 1.0)
+
+    @property
+    def modes(self) -> tuple[str, ...]:
+        return tuple(self.basis.names[i] for i in uncertain_modes(self.basis, self.U))
+
+    @property
+    def coefficients(self) -> tuple[float, ...]:
+        return tuple(float(self.U[n]) for n in self.modes)
+
+    def member(self, delta) -> ModalBasis:
+        return perturbed(self.basis, self.U, delta)
+
+    def feasible(self, delta) -> bool:
+        try:
+            scale_factors(self.basis, self.U, delta)
+            return True
+        except RobustFlutterError:
+            return False
+
+    def cap(self, cap: float) -> float:
+        """The largest |delta| (repeated) below ``cap`` with every frequency factor positive."""
+        u = np.abs(self.coefficients)
+        return min(cap, 0.999 / u.max()) if u.max() > 0 else cap
+
+
+def family_of(basis: ModalBasis, U):
+    """``U`` itself when it is a family (has ``member``), else the frequency-only family of ``U`` on ``basis``."""
+    return U if hasattr(U, "member") else FrequencyFamily(basis, dict(U))
+
+
 def plant(basis: ModalBasis, rfa: RogerRFA, rho: float, speed: float, ch: Channels):
     """(A, B, C, D) at ``speed`` (m/s): states [eta, eta', lags], inputs the aileron forces (N),
     outputs the accelerometers (in/s^2)."""
@@ -197,7 +237,7 @@ def abscissa(poles: np.ndarray, band_hz=None) -> tuple[float, complex]:
 @dataclass
 class Problem:
     """One aeroelastic family: ``basis`` (nominal), ``rfa``, ``rho`` (kg/m^3), ``speeds`` (m/s,
-    increasing: the scan grid), ``U`` {mode name: U}, optional ``controller`` and ``ch``,
+    increasing: the scan grid), ``U`` {mode name: U} or a family (``family_of``), optional ``controller`` and ``ch``,
     ``band_hz``, bisection tolerance ``tol`` (m/s)."""
 
     basis: ModalBasis
@@ -211,10 +251,13 @@ class Problem:
     tol: float = 1e-3
     evaluations: int = field(default=0, init=False)
 
+    def __post_init__(self):
+        self.family = family_of(self.basis, self.U)
+
     def growth(self, speed: float, delta) -> tuple[float, complex]:
         """(abscissa 1/s, pole) of the counted poles at ``speed`` and ``delta``."""
         self.evaluations += 1
-        b = perturbed(self.basis, self.U, delta)
+        b = self.family.member(delta)
         return abscissa(closed_loop_poles(b, self.rfa, self.rho, speed, self.ch, self.controller), self.band_hz)
 
     def flutter_speed(self, delta) -> tuple[float, float]:
@@ -240,13 +283,14 @@ class Problem:
     def delta_margin(self, speed: float, cap: float = 1.5, n: int = 31) -> float:
         """The smallest |delta| (repeated scalar, signed: which side) that makes the family unstable
         at ``speed`` (1 / mu); inf if none up to ``cap`` on either side (capped where a mode's
-        frequency factor would reach zero). Raises if the nominal is unstable there (mu undefined)."""
+        frequency factor would reach zero, and on a side the family's ``bounds`` exclude). Raises if the
+        nominal is unstable there (mu undefined)."""
         if self.growth(speed, 0.0)[0] >= 0:
             raise RobustFlutterError(f"speed {speed:g} m/s: the nominal system is already unstable")
-        u = np.abs([self.U[self.basis.names[i]] for i in uncertain_modes(self.basis, self.U)])
-        cap = min(cap, 0.999 / u.max()) if u.max() > 0 else cap
+        cap = self.family.cap(cap)
+        lo_b, hi_b = self.family.bounds
         best = np.inf
-        for sign in (1.0, -1.0):
+        for sign in [x for x, edge in ((1.0, hi_b), (-1.0, lo_b)) if sign_admits(x, edge)]:
             lo = 0.0
             for d in np.linspace(0, cap, n)[1:]:
                 if d >= abs(best):
@@ -260,6 +304,11 @@ class Problem:
                     break
                 lo = d
         return best
+
+
+def sign_admits(sign: float, edge: float) -> bool:
+    """Whether the family's bound ``edge`` on the ``sign`` side lies away from 0 (that side has members)."""
+    return sign * edge > 0
 
 
 @dataclass(frozen=True)
@@ -296,22 +345,15 @@ def _check(density, speeds, U, structure, band_hz):
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or len(speeds) < 2 or np.any(~np.isfinite(speeds)) or np.any(speeds <= 0) or np.any(np.diff(speeds) <= 0):
         raise RobustFlutterError(f"speeds {speeds.tolist()}: need at least two finite, positive, increasing speeds (m/s)")
-    bad = {k: v for k, v in U.items() if not np.isfinite(v)}
-    if bad or not U:
-        raise RobustFlutterError(f"U {dict(U)!r}: need finite coefficients for at least one mode")
+    if not hasattr(U, "member"):
+        bad = {k: v for k, v in U.items() if not np.isfinite(v)}
+        if bad or not U:
+            raise RobustFlutterError(f"U {dict(U)!r}: need finite coefficients for at least one mode")
     if structure not in STRUCTURES:
         raise RobustFlutterError(f"structure {structure!r}: expected one of {STRUCTURES}")
     if band_hz is not None and not (len(band_hz) == 2 and 0 <= band_hz[0] < band_hz[1]):
         raise RobustFlutterError(f"band_hz {band_hz!r}: need (lo, hi) with 0 <= lo < hi (Hz)")
     return speeds
-
-
-def _feasible(basis, U, delta) -> bool:
-    try:
-        scale_factors(basis, U, delta)
-        return True
-    except RobustFlutterError:
-        return False
 
 
 def _speed_or_inf(pb: Problem, delta) -> float:
@@ -326,7 +368,8 @@ def robust_flutter_speed(basis: ModalBasis, rfa: RogerRFA, density: float, speed
 
     ``basis``/``rfa``: the nominal configuration's modes and Roger fit; ``density`` kg/m^3;
     ``speeds`` (m/s) the scan grid (the first instability is looked for from its lowest speed up);
-    ``U`` {mode name: U} (``rig.analysis.lft.measured_U()`` for the thesis's); ``controller`` and
+    ``U`` {mode name: U} (``rig.analysis.lft.measured_U()`` for the thesis's) or a family (``family_of``:
+    its deltas range over its ``bounds`` in place of [-1, 1]); ``controller`` and
     ``channels`` for the closed loop; ``structure`` "repeated" or "independent"; ``band_hz`` which
     poles count; ``n_delta`` grid points on [-1, 1] (repeated); ``tol`` m/s; ``sweeps`` coordinate
     passes (independent). The speed is nan where nothing goes unstable in the grid.
@@ -336,15 +379,15 @@ def robust_flutter_speed(basis: ModalBasis, rfa: RogerRFA, density: float, speed
     speeds = _check(float(density), speeds, U, structure, band_hz)
     if int(n_delta) != n_delta or n_delta < 3 or not tol > 0:
         raise RobustFlutterError(f"n_delta {n_delta!r} / tol {tol!r}: need a whole n_delta >= 3 and tol > 0 (m/s)")
-    pb = Problem(basis, rfa, float(density), speeds, dict(U), controller, channels, band_hz, tol)
+    pb = Problem(basis, rfa, float(density), speeds, U if hasattr(U, "member") else dict(U), controller, channels, band_hz, tol)
     _check_controller(controller, channels)
-    idx = uncertain_modes(basis, U)
-    modes = tuple(basis.names[i] for i in idx)
-    u = tuple(float(U[n]) for n in modes)
+    fam = pb.family
+    modes, u = fam.modes, fam.coefficients
+    lo_b, hi_b = fam.bounds
     V0, f0 = pb.flutter_speed(0.0)
     samples = [(0.0, V0)]
     if structure == "repeated":
-        grid = [d for d in np.linspace(-1, 1, n_delta) if _feasible(basis, U, d)]
+        grid = [d for d in np.linspace(lo_b, hi_b, n_delta) if fam.feasible(d)]
         vals = [_speed_or_inf(pb, d) for d in grid]
         samples += list(zip(grid, vals))
         i = int(np.argmin(vals))
@@ -358,21 +401,21 @@ def robust_flutter_speed(basis: ModalBasis, rfa: RogerRFA, density: float, speed
                     best_d, best_v = float(res.x), float(res.fun)
         delta_out, bound = float(best_d), "exact"
     else:
-        p = len(idx)
-        cands = [np.array(v, dtype=float) for v in np.array(np.meshgrid(*[[-1.0, 1.0]] * p)).T.reshape(-1, p)]
-        starts = cands + [np.full(p, d) for d in (-1.0, 1.0)]
+        p = len(modes)
+        cands = [np.array(v, dtype=float) for v in np.array(np.meshgrid(*[[lo_b, hi_b]] * p)).T.reshape(-1, p)]
+        starts = cands + [np.full(p, d) for d in (lo_b, hi_b)]
         vals = [_speed_or_inf(pb, d) for d in starts]
         samples += [(tuple(d), v) for d, v in zip(starts, vals)]
         i = int(np.argmin(vals))
         best_d, best_v = starts[i].copy(), vals[i]
-        step = 0.5
+        step = 0.25 * (hi_b - lo_b)
         for _ in range(sweeps):  # projected coordinate search: the worst case need not be a vertex
             moved = False
             for k in range(p):
                 for trial in (best_d[k] - step, best_d[k] + step):
                     d = best_d.copy()
-                    d[k] = np.clip(trial, -1, 1)
-                    if d[k] == best_d[k] or not _feasible(basis, U, d):
+                    d[k] = np.clip(trial, lo_b, hi_b)
+                    if d[k] == best_d[k] or not fam.feasible(d):
                         continue
                     v = _speed_or_inf(pb, d)
                     samples.append((tuple(d), v))
@@ -393,7 +436,7 @@ def mu_curve(basis: ModalBasis, rfa: RogerRFA, density: float, speeds, U: Mappin
     the robust flutter speed is where mu reaches 1."""
     speeds = _check(float(density), speeds, U, "repeated", band_hz)
     _check_controller(controller, channels)
-    pb = Problem(basis, rfa, float(density), speeds, dict(U), controller, channels, band_hz)
+    pb = Problem(basis, rfa, float(density), speeds, U if hasattr(U, "member") else dict(U), controller, channels, band_hz)
     out = []
     for V in at:
         d = pb.delta_margin(float(V), cap)

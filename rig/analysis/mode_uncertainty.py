@@ -13,9 +13,11 @@ measured U. ``rig_U`` (the control loops' family: ``ironbird robustness``, the r
 Monte Carlo) leaves the suspension modes and the modes above the band as they are.
 
 The flutter margin (``[uncertainty] flutter_margin_U``): ``"thesis"`` (the measured U on the six
-table modes only) or ``"twin"`` (those, and the same definition fitted on the twin's survey to
+table modes only), ``"twin"`` (those, and the same definition fitted on the twin's survey to
 the six suspension modes below ``RIGID_BODY_LIMIT_HZ``, which the flutter analysis retains; the
-bags' added mass and moment move these pendulum modes). Its suspension modes are named as the
+bags' added mass and moment move these pendulum modes) or ``"bags"`` (not a U: the bags' mass,
+damping and stiffness matrices on the nominal flutter modes fitted by the same rule,
+``rig.aero.bag_flutter``). Its suspension modes are named as the
 flutter analysis names them (``suspension_<dof>``, ``rig.model.modal.suspension_name``).
 
 Mode names are those of ``rig.analysis.modal_model.rig_model`` (``mode_<i>``: the nominal
@@ -37,7 +39,8 @@ from rig.model.reference import CONFIG_IDS, MODE_NAMES
 from rig.paths import DEFAULT_PARAMETERS
 
 TRACK_HZ_FACTOR = 1.5  # a configuration's candidates for a tracked mode: elastic modes up to this times the band
-FLUTTER_RULES = ("thesis", "twin")
+FLUTTER_RULES = ("thesis", "twin", "bags")
+U_RULES = ("thesis", "twin")  # the rules that are a U (frequency-only); "bags" is rig.aero.bag_flutter's family
 SUSPENSION_SOURCE = "twin fit (suspension)"
 
 
@@ -200,8 +203,9 @@ def suspension_table(surveyed: dict[int, Surveyed]) -> list[tuple]:
 def flutter_table(surveyed: dict[int, Surveyed], rule: str) -> list[tuple]:
     """TABLE_HEADER rows of the flutter margin's U under ``rule`` (``FLUTTER_RULES``): the six table
     modes' measured U ("thesis"), and the suspension modes' twin fit besides ("twin")."""
-    if rule not in FLUTTER_RULES:
-        raise UncertaintyParameterError(f"flutter margin U rule {rule!r}: expected one of {FLUTTER_RULES}")
+    if rule not in U_RULES:
+        raise UncertaintyParameterError(f"flutter margin U rule {rule!r}: expected one of {U_RULES} "
+                                        "(\"bags\" is a matrix family: rig.aero.bag_flutter)")
     return table_rows(surveyed) + (suspension_table(surveyed) if rule == "twin" else [])
 
 

@@ -2,14 +2,18 @@
 (``ironbird montecarlo --wind-tunnel``).
 
 The margin (``rig.aero.robust_flutter``) is computed on the nominal article (configuration 0, the
-thesis's nominal: no sandbags) with the U of ``[uncertainty] flutter_margin_U``
+thesis's nominal: no sandbags) with the uncertainty of ``[uncertainty] flutter_margin_U``: "bags"
+(``rig.aero.bag_flutter``: the two wings' bags' mass, damping and stiffness matrices on the nominal
+flutter modes, fitted by the thesis's rule; delta in [0, 1] per wing), or a frequency-only U
 (``rig.analysis.mode_uncertainty.flutter_table``: "twin", the thesis's measured U on the six table
 modes and the same definition fitted on the twin's survey to the six suspension modes; or
 "thesis", the table modes only), written to flutter_uncertainty.csv, for two
 instabilities: ``first`` (every pole: the suspended article's first instability, what the
 virtual wind tunnel meets) and ``wing`` (poles above 2 Hz: the wings' torsion-bending flutter).
 Each configuration and each draw gets the p-method on its own model (``rfa.p_sweep``, the
-``ironbird flutter`` p-rfa rows). Draws come from the Monte Carlo's sandbag sampler
+``ironbird flutter`` p-rfa rows), and beside it (``nominal_modes_flutter_speed_m_s``) its own
+structural matrices on the nominal's modes and aerodynamics (``bag_flutter.on_nominal_modes``: how
+well the bag family's representation reproduces it). Draws come from the Monte Carlo's sandbag sampler
 (``random_configurations``), seeded by ``draw_seed``.
 """
 
@@ -21,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rig.aero import robust_flutter as rf
+from rig.aero import bag_flutter, robust_flutter as rf
 from rig.aero.rfa import p_sweep
 from rig.analysis.mode_uncertainty import FLUTTER_RULES, TABLE_HEADER
 from rig.tables import write_csv
@@ -29,7 +33,7 @@ from rig.tables import write_csv
 INSTABILITIES = {"first": None, "wing": rf.WING_BAND_HZ}
 PERCENTILES = (0, 5, 25, 50, 75, 95, 100)
 CONFIG_HEADER = ("config", "instability", "flutter_speed_m_s", "flutter_frequency_hz", "critical_mode", "fitted_delta",
-                 "family_flutter_speed_m_s")
+                 "family_flutter_speed_m_s", "nominal_modes_flutter_speed_m_s")
 DRAW_HEADER = ("draw", "left_mass_kg", "left_span_m", "left_chord_fraction", "right_mass_kg", "right_span_m", "right_chord_fraction",
                "instability", "flutter_speed_m_s", "flutter_frequency_hz", "critical_mode", "stable_at_speed")
 ROBUST_HEADER = ("instability", "uncertainty", "structure", "bound", "nominal_speed_m_s", "nominal_frequency_hz", "robust_speed_m_s",
@@ -102,6 +106,11 @@ def _check(spec: FlutterMonteCarloSpec, speeds: np.ndarray) -> None:
                                      "or configuration 0 (the margin's nominal) missing")
 
 
+def bag_delta(surveyed, config: int) -> float:
+    """The thesis's delta = tau / tau_max of ``config`` over the surveyed configurations."""
+    return surveyed[config].moment_kg_m / max(s.moment_kg_m for s in surveyed.values())
+
+
 def fitted_delta(nominal, basis, U) -> float:
     """The delta that best explains ``basis``'s frequencies of the uncertain modes against ``nominal``'s (least
     squares, ``rig.analysis.robustness.fitted_delta``): where the frequency-only family puts a configuration."""
@@ -142,19 +151,30 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
     draws = random_configurations(setup.configs, prm, spec.samples, spec.draw_seed)
     say = progress or (lambda text: None)
 
-    u_rows = mode_uncertainty.flutter_table(mode_uncertainty.survey(spec.parameters, spec.configurations), rule)
-    U = mode_uncertainty.flutter_U(u_rows)
+    surveyed = mode_uncertainty.survey(spec.parameters, spec.configurations)
+    if rule not in mode_uncertainty.U_RULES:
+        u_rows = []  # the bag family's rows come with configuration 0's flutter modes
+    else:
+        u_rows = mode_uncertainty.flutter_table(surveyed, rule)
+        U = mode_uncertainty.flutter_U(u_rows)
     cfg_rows, robust, family = [], {}, {}
     for cid in sorted(spec.config_ids):  # 0 first: the family's nominal
         basis, _, fit = setup.aeroelastic(rig.build_article(prm, setup.configuration(cid)))
         if cid == 0:
+            basis0, fit0 = basis, fit
+            if rule == "bags":
+                U = bag_flutter.bag_family(surveyed, basis, prm)
+                u_rows = bag_flutter.table_rows(U)
             family = {name: rf.Problem(basis, fit, setup.density, speeds, U, band_hz=band) for name, band in INSTABILITIES.items()}
             for name, band in INSTABILITIES.items():
                 for s in spec.structures:
                     robust[(name, s)] = rf.robust_flutter_speed(basis, fit, setup.density, speeds, U, structure=s, band_hz=band)
-        delta = fitted_delta(family["first"].basis, basis, U)
+        delta = bag_delta(surveyed, cid) if rule == "bags" else fitted_delta(family["first"].basis, basis, U)
+        own = bag_flutter.on_nominal_modes(basis0, surveyed[cid].modes, surveyed[0].modes) if cid in surveyed else None
         for name, (v, f, mode) in first_crossings(p_sweep(basis, fit, setup.density, speeds)).items():
-            cfg_rows.append((cid, name, v, f, mode, delta, family[name].flutter_speed(delta)[0]))
+            check = (rf.Problem(own, fit0, setup.density, speeds, {own.names[0]: 0.0}, band_hz=INSTABILITIES[name]).flutter_speed(0.0)[0]
+                     if own is not None else math.nan)
+            cfg_rows.append((cid, name, v, f, mode, delta, family[name].flutter_speed(delta)[0], check))
         say(f"configuration {cid}: " + ", ".join(f"{r[1]} {r[2]:.2f} m/s" for r in cfg_rows[-2:]))
 
     draw_rows = []
