@@ -59,8 +59,13 @@ def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, confi
 
     used = {r["mode"]: float(r["U"]) for r in read(tmp_path / "flutter_uncertainty.csv")}
     assert used == pytest.approx(mu.flutter_U(res.uncertainty), rel=1e-4) and "suspension_z" in used
-    assert all(r["uncertainty"] == mu.flutter_rule() for r in robust.values())
-    assert set(res.robust[("first", "repeated")].modes) == set(used)
+    assert all(r["uncertainty"] == mu.flutter_rule() == "bags" for r in robust.values())
+    assert res.robust[("first", "repeated")].modes == ("left_bags", "right_bags")  # the bag family's channels
+    # Each configuration beside its own matrices on the nominal's modes (the family's representation of it).
+    rows = {(r["config"], r["instability"]): r for r in read(tmp_path / "flutter_configurations.csv")}
+    assert float(rows[("3", "first")]["fitted_delta"]) == 1.0  # the largest moment: delta = tau / tau_max
+    for r in rows.values():
+        assert float(r["nominal_modes_flutter_speed_m_s"]) == pytest.approx(float(r["flutter_speed_m_s"]), rel=0.005)
 
 
 def test_suspension_U_brings_the_pendulum_margin_to_configuration_3_and_leaves_the_wing_flutter(tmp_path):
@@ -104,9 +109,9 @@ def test_independent_deltas_bound_the_wing_flutter_of_every_configuration(seven)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="README, the article in air: a frequency-only delta on the symmetric nominal "
-                   "cannot reach configuration 3's asymmetric coupling (wing); configuration 3's pendulum flutter lies "
-                   "0.2-0.3 % below the family's at delta = 1 (first, the twin's suspension U)")
+@pytest.mark.xfail(strict=True, reason="README, the article in air: the bag matrices' family fitted on tau averages the "
+                   "bags' chord positions, so its repeated delta cannot reach configuration 3's trailing-edge bag (wing); "
+                   "configuration 3's pendulum flutter lies 0.4 % below the family's at delta = 1, the fit's residual (first)")
 @pytest.mark.parametrize("key", [("wing", "repeated"), ("first", "repeated"), ("first", "independent")])
 def test_robust_margin_at_or_below_every_configuration(seven, key):
     assert seven[key]["at_or_below_every_configuration"] == "True"
