@@ -23,12 +23,12 @@ the six table modes only; the twin's rule adds the same definition fitted on its
 six suspension modes (``rig.analysis.mode_uncertainty.flutter_table``). A frequency-only delta is
 a partial description of what a sandbag does to the suspended article's pendulum modes: the bags
 also add mass and inertia under the same aerodynamic forces, which K -> S K S (M kept) does not
-represent (the README's aero section shows what that costs).
+represent; ``rig.aero.bag_flutter``'s family does (the README's aero section compares them).
 
 Structures:
 
 - ``"repeated"``: one real scalar, delta_k = delta for every uncertain mode, |delta| <= 1 (the
-  thesis's). The margin is exact up to the grids': the flutter speed V_f(delta) (first speed with
+  thesis's; a family object's deltas range over its ``bounds`` here and below). The margin is exact up to the grids': the flutter speed V_f(delta) (first speed with
   a counted pole in the closed right half-plane, the speed grid then bisection) is minimised over
   delta on a grid of [-1, 1] and refined by a bounded scalar search around the grid's best.
   ``delta_margin(V)`` is the 1-D mu at one speed: the smallest |delta| destabilising the system
