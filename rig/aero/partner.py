@@ -19,6 +19,9 @@ PARTNER_BURST_CYCLES = 3
 PARTNER_SETTLE_S = 0.2  # after the burst, before the window: the stingers' drive settles
 PARTNER_WINDOW_TAU = 5.0  # time constants of the partner's pre-test decay: its amplitude down to e^-5
 PARTNER_MIN_S = 4.0
+# A root the pre-test model puts at this share of the window's encoder energy or more (its
+# amplitude about 3 % of the window's) is fitted beside the partner (``window_roots``).
+WINDOW_ROOT_SHARE = 1e-3
 
 
 def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, float]:
@@ -44,7 +47,7 @@ def _damped_basis(t: np.ndarray, poles) -> np.ndarray:
 
 
 def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, float, float], p_part: complex,
-                     p_watched: complex) -> complex | None:
+                     p_watched: complex, others=()) -> complex | None:
     """The partner's pole (1/s) from its own free-decay window ``block`` (``partner_block``) of
     ``signal`` (n, c): a least-squares fit of two damped sinusoids with shared poles on every
     channel (variable projection: amplitudes and phases linear, the partner's pole nonlinear,
@@ -52,7 +55,10 @@ def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, flo
     identified from its own 20 s decay. Why not ERA's nearest pole: in a window a few partner
     time constants long, beside a root close in frequency and far less damped, the ERA's pole
     moved with the order and the window's start and length (README, The article in air); with
-    the watched root known the window holds one unknown root. None if the fit fails."""
+    the watched root known the window holds one unknown root. ``others``: the pre-test poles of
+    the window's other roots (``window_roots``), fitted free beside the partner from there: a
+    root left out of the model biases the partner (the pitch beside the heave at 0.9 V_f: README,
+    The article in air). None if the fit fails."""
     from scipy import optimize, signal as sps
 
     a, b = int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz))
@@ -70,14 +76,61 @@ def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, flo
     y = y[:, scale > 0] / scale[scale > 0]
     t = np.arange(len(y)) * q / rate_hz
 
+    free = [p_part, *others]
+
     def residual(x):
-        B = _damped_basis(t, (complex(x[0], x[1]), p_watched))
+        B = _damped_basis(t, [complex(x[2 * i], x[2 * i + 1]) for i in range(len(free))] + [p_watched])
         c = np.linalg.lstsq(B, y, rcond=None)[0]
         return (y - B @ c).ravel()
 
     try:
-        r = optimize.least_squares(residual, [p_part.real, abs(p_part.imag)], x_scale="jac")
+        r = optimize.least_squares(residual, np.ravel([[p.real, abs(p.imag)] for p in free]), x_scale="jac")
     except (ValueError, np.linalg.LinAlgError):
         return None
     p = complex(r.x[0], abs(r.x[1]))
     return p if r.success and np.isfinite(p) else None
+
+
+def stinger_io(tm, article, density: float, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pre-test model's state space at ``speed`` (m/s): (A, B, C), A the p-method's state
+    matrix (``RogerRFA.state_matrix``), B its input matrix for the four coil forces (N, on the
+    armatures, ``STINGERS`` order), C the four encoders' output (m, armature positions)."""
+    from rig.model.article import STINGERS
+
+    A = tm.rfa.state_matrix(tm.basis, density, speed)
+    m = tm.basis.m
+    dofs = [article.model.jnt_dofadr[article.model.joint(f"{s}_armature").id] for s in STINGERS]
+    phi = tm.basis.shapes[dofs]  # (4, m): armature displacement per modal coordinate
+    q, r = 0.5 * density * speed ** 2, tm.b_ref / speed
+    B = np.zeros((A.shape[0], len(dofs)))
+    B[m:2 * m] = np.linalg.solve(tm.basis.M - q * r ** 2 * tm.rfa.A[2], phi.T)
+    C = np.zeros((len(dofs), A.shape[0]))
+    C[:, :m] = phi
+    return A, B, C
+
+
+def window_roots(A: np.ndarray, B: np.ndarray, C: np.ndarray, force: np.ndarray, rate_hz: float,
+                 block: tuple[float, float, float], share: float = WINDOW_ROOT_SHARE) -> list[tuple[complex, float]]:
+    """The roots (1/s, oscillatory) the pre-test model ``(A, B, C)`` (``stinger_io``) leaves in
+    the partner's window after the drive ``force`` (n, 4) (N, or any unit proportional to it,
+    from the run's start, held per sample of 1 / ``rate_hz`` s): each root's share of the
+    encoders' energy over the window (its modal amplitude at the window's start through C,
+    integrated over the window's length), those at or above ``share``, largest first."""
+    import scipy.linalg
+
+    n = A.shape[0]
+    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((B.shape[1], n + B.shape[1]))]]) / rate_hz)
+    Ad, Bd = E[:n, :n], E[:n, n:]
+    x = np.zeros(n)
+    for k in range(int(round(block[1] * rate_hz))):
+        x = Ad @ x + (Bd @ force[k] if k < len(force) else 0.0)
+    lam, V = np.linalg.eig(A)
+    c = np.linalg.solve(V, x)
+    T = block[2] - block[1]
+    energy = []
+    for i in np.flatnonzero(lam.imag > 0):
+        y = C @ V[:, i] * c[i]
+        s = lam[i].real
+        energy.append((complex(lam[i]), float(2 * np.vdot(y, y).real * (np.expm1(2 * s * T) / (2 * s) if s else T))))
+    total = sum(e for _, e in energy)
+    return sorted([(p, e / total) for p, e in energy if total > 0 and e / total >= share], key=lambda t: -t[1])

@@ -137,6 +137,68 @@ def test_the_partner_root_is_identified_from_its_own_window_beside_a_lightly_dam
     assert pk.damping_ratio_of(got) == pytest.approx(z, rel=0.05)
 
 
+def test_the_partner_fit_models_the_other_roots_in_its_window():
+    """A third root in the partner's window (configuration 0's pitch at 0.9 V_f: 0.440 Hz,
+    damping 0.119, beside the watched 0.692 Hz / 0.0124 and the partner 0.851 Hz / 0.154) biases
+    the two-root fit (damping ratio 7 % low here); fitted free from its pre-test pole (``others``, started 5 % off) the partner
+    comes back within 0.3 % in frequency and 3 % in damping ratio. ``window_roots`` on a two-mode
+    model finds the root a burst at the partner's frequency leaves in the window, and not a root
+    the drive cannot reach."""
+    rate = 500.0
+    pole = lambda z, f: complex(-z * 2 * np.pi * f, 2 * np.pi * f * np.sqrt(1 - z * z))  # noqa: E731
+    p_w, p_p, p_3 = pole(0.0124, 0.692), pole(0.154, 0.851), pole(0.119, 0.440)
+    block = partner.partner_block(p_p, p_w)
+    t = np.arange(int(block[2] * rate) + 10) / rate - block[0]
+    rng = np.random.default_rng(4)
+    mode = lambda p, a, ph, shape: a * np.exp(p.real * t)[:, None] * np.sin(p.imag * t + ph)[:, None] * np.array(shape)  # noqa: E731
+    x = (mode(p_w, 0.4, 0.0, [1.0, 0.4, 1.0, 0.4]) + mode(p_p, 1.0, 0.7, [0.5, 1.0, 0.5, 1.0])
+         + mode(p_3, 0.35, 1.9, [1.0, -0.6, 1.0, -0.6]))
+    y = 1e-3 * (0.2 + x) + 2e-6 * rng.standard_normal(x.shape)
+    two = partner.identify_partner(y, rate, block, p_p, p_w)
+    got = partner.identify_partner(y, rate, block, p_p, p_w, [complex(1.05 * p_3.real, 0.95 * p_3.imag)])
+    assert abs(pk.damping_ratio_of(two) / 0.154 - 1) > 0.05  # the two-root fit is off
+    assert abs(got.imag) == pytest.approx(p_p.imag, rel=0.003)
+    assert pk.damping_ratio_of(got) == pytest.approx(0.154, rel=0.03)
+    # window_roots: two uncoupled modes, one driven by the first input, the other by nothing.
+    A = np.zeros((4, 4))
+    for i, p in enumerate((p_p, p_3)):
+        A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[0, 1], [-abs(p) ** 2, 2 * p.real]]
+    B, C = np.zeros((4, 2)), np.eye(4)[[0, 2]]
+    B[1, 0] = B[3, 0] = 1.0
+    n = int(block[0] * rate)
+    force = np.zeros((n, 2))
+    force[:, 0] = np.sin(p_p.imag * np.arange(n) / rate)
+    roots = partner.window_roots(A, B, C, force, rate, block)
+    assert sorted((p for p, _ in roots), key=abs) == pytest.approx([p_3, p_p], rel=1e-9)
+    assert roots[0][1] >= roots[1][1] >= partner.WINDOW_ROOT_SHARE and sum(s for _, s in roots) == pytest.approx(1.0)
+    B[3, 0] = 0.0
+    assert [p for p, _ in partner.window_roots(A, B, C, force, rate, block)] == pytest.approx([p_p], rel=1e-9)
+
+
+def test_the_linearised_twin_without_bearing_friction_has_the_p_methods_roots(tunnel_model, nominal):
+    """``twin_roots``: the truth's sampled map (the physics' substeps with the air's load held
+    over the DAQ sample, the lag states, every degree of freedom) linearised about equilibrium
+    has every p-method root below 2 Hz damped under 0.3 (the suspension's, the flutter margin's pair) within 1e-3
+    in frequency and damping ratio, at 0.6 and 0.9 x configuration 0's flutter speed, in each
+    hold. The stuck bearing (``stiction=True``, the limit of vanishing amplitude) does not."""
+    from rig.aero import twin_roots
+
+    tm, aero = tunnel_model
+    rho = aero["density"]
+    article = nominal
+    for speed in (0.6 * VF0, 0.9 * VF0):
+        lam = np.linalg.eigvals(tm.rfa.state_matrix(tm.basis, rho, speed))
+        low = [p for p in lam if 0 < p.imag < 2 * np.pi * 2.0 and pk.damping_ratio_of(p) < 0.3]
+        assert len(low) >= 6
+        for hold in ("midpoint", "step"):
+            roots = twin_roots.twin_roots(tm, article, speed, rho, hold=hold)
+            for p in low:
+                q = twin_roots.nearest(roots, p)
+                assert q.imag == pytest.approx(p.imag, rel=1e-3) and pk.damping_ratio_of(q) == pytest.approx(pk.damping_ratio_of(p), abs=1e-3)
+        stuck = twin_roots.twin_roots(tm, article, speed, rho, stiction=True)
+        assert max(abs(twin_roots.nearest(stuck, p) / p - 1) for p in low) > 0.05
+
+
 def test_flutter_interlock_stops_a_growing_free_decay_and_not_a_beating_stable_one():
     """The wind tunnel's growing-response stop (ERA on-line) on synthetic encoders: the watched
     root at 0.7 Hz, a faster stable root's transient, a static offset, noise. Growing at +0.022 1/s
