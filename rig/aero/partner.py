@@ -19,9 +19,7 @@ PARTNER_BURST_CYCLES = 3
 PARTNER_SETTLE_S = 0.2  # after the burst, before the window: the stingers' drive settles
 PARTNER_WINDOW_TAU = 5.0  # time constants of the partner's pre-test decay: its amplitude down to e^-5
 PARTNER_MIN_S = 4.0
-# A root the pre-test model puts at this share of the window's encoder energy or more (its
-# amplitude about 3 % of the window's) is fitted beside the partner (``window_roots``).
-WINDOW_ROOT_SHARE = 1e-3
+WINDOW_MAX_ZETA = 0.3  # the window's roots fitted beside the partner: structural, not the air's lags
 
 
 def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, float]:
@@ -57,8 +55,8 @@ def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, flo
     moved with the order and the window's start and length (README, The article in air); with
     the watched root known the window holds one unknown root. ``others``: the pre-test poles of
     the window's other roots (``window_roots``), fitted free beside the partner from there: a
-    root left out of the model biases the partner (the pitch beside the heave at 0.9 V_f: README,
-    The article in air). None if the fit fails."""
+    root left out of the model biases the partner (the pitch and, in the loaded configurations,
+    the roll beside the heave at 0.9 V_f: README, The article in air). None if the fit fails."""
     from scipy import optimize, signal as sps
 
     a, b = int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz))
@@ -91,46 +89,15 @@ def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, flo
     return p if r.success and np.isfinite(p) else None
 
 
-def stinger_io(tm, article, density: float, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The pre-test model's state space at ``speed`` (m/s): (A, B, C), A the p-method's state
-    matrix (``RogerRFA.state_matrix``), B its input matrix for the four coil forces (N, on the
-    armatures, ``STINGERS`` order), C the four encoders' output (m, armature positions)."""
-    from rig.model.article import STINGERS
 
-    A = tm.rfa.state_matrix(tm.basis, density, speed)
-    m = tm.basis.m
-    dofs = [article.model.jnt_dofadr[article.model.joint(f"{s}_armature").id] for s in STINGERS]
-    phi = tm.basis.shapes[dofs]  # (4, m): armature displacement per modal coordinate
-    q, r = 0.5 * density * speed ** 2, tm.b_ref / speed
-    B = np.zeros((A.shape[0], len(dofs)))
-    B[m:2 * m] = np.linalg.solve(tm.basis.M - q * r ** 2 * tm.rfa.A[2], phi.T)
-    C = np.zeros((len(dofs), A.shape[0]))
-    C[:, :m] = phi
-    return A, B, C
-
-
-def window_roots(A: np.ndarray, B: np.ndarray, C: np.ndarray, force: np.ndarray, rate_hz: float,
-                 block: tuple[float, float, float], share: float = WINDOW_ROOT_SHARE) -> list[tuple[complex, float]]:
-    """The roots (1/s, oscillatory) the pre-test model ``(A, B, C)`` (``stinger_io``) leaves in
-    the partner's window after the drive ``force`` (n, 4) (N, or any unit proportional to it,
-    from the run's start, held per sample of 1 / ``rate_hz`` s): each root's share of the
-    encoders' energy over the window (its modal amplitude at the window's start through C,
-    integrated over the window's length), those at or above ``share``, largest first."""
-    import scipy.linalg
-
-    n = A.shape[0]
-    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((B.shape[1], n + B.shape[1]))]]) / rate_hz)
-    Ad, Bd = E[:n, :n], E[:n, n:]
-    x = np.zeros(n)
-    for k in range(int(round(block[1] * rate_hz))):
-        x = Ad @ x + (Bd @ force[k] if k < len(force) else 0.0)
-    lam, V = np.linalg.eig(A)
-    c = np.linalg.solve(V, x)
-    T = block[2] - block[1]
-    energy = []
-    for i in np.flatnonzero(lam.imag > 0):
-        y = C @ V[:, i] * c[i]
-        s = lam[i].real
-        energy.append((complex(lam[i]), float(2 * np.vdot(y, y).real * (np.expm1(2 * s * T) / (2 * s) if s else T))))
-    total = sum(e for _, e in energy)
-    return sorted([(p, e / total) for p, e in energy if total > 0 and e / total >= share], key=lambda t: -t[1])
+def window_roots(roots, rate_hz: float, p_part: complex, p_watched: complex) -> list[complex]:
+    """The pre-test roots (1/s) fitted free beside the partner in its window: of ``roots`` (the
+    pre-test model's eigenvalues at the run's speed), every oscillatory one in the band the
+    partner's fit keeps (below a quarter of its decimated sample rate, where the low-pass leaves
+    the record unattenuated) and damped under ``WINDOW_MAX_ZETA`` (not an aerodynamic lag's),
+    except the partner and the watched root themselves."""
+    q = max(1, int(rate_hz / (12 * abs(p_part.imag) / (2 * np.pi))))
+    band = 2 * np.pi * rate_hz / q / 4
+    own = 1e-6 * abs(p_part)
+    return [complex(p) for p in roots if 0 < p.imag < band and -p.real < WINDOW_MAX_ZETA * abs(p)
+            and min(abs(p - p_part), abs(p - p_watched)) > own]

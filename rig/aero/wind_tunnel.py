@@ -51,7 +51,7 @@ import numpy as np
 from rig.tables import write_csv
 from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
 from rig.aero.law_on import AT_FLOOR, closed_loop_root, envelope_growth, estimate_counts, law_force_lookup
-from rig.aero.partner import identify_partner, partner_block, stinger_io, window_roots
+from rig.aero.partner import identify_partner, partner_block, window_roots
 
 WIND_TUNNEL_HEADER = ("config", "mode", "controller", "speed_m_s", "frequency_hz", "damping_ratio", "growth_rate_1_s", "status")
 FLUTTER_TEST_HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "method")
@@ -300,19 +300,6 @@ def _partner_mode(sweep: pk.Sweep, watched: pk.Crossing) -> int | None:
     return max(cand, key=lambda j: z[s, j] - z[0, j])
 
 
-def _window_others(tm, article, density: float, speed: float, volts: np.ndarray, block, p_part: complex,
-                   p_watched: complex) -> list[complex]:
-    """The pre-test roots besides the partner and the watched root that the partner's burst
-    (the gust volts ``volts`` (n, 2), proportional to the force above the deadzone) leaves in its
-    window (``partner.window_roots``), to be fitted with the partner."""
-    from rig.hardware.daq import DISTURBANCE_AO
-
-    force = np.zeros((len(volts), 4))
-    force[:, list(DISTURBANCE_AO)] = volts
-    roots = window_roots(*stinger_io(tm, article, density, speed), force, 500.0, block)
-    return [p for p, _ in roots if min(abs(p - p_part), abs(p - p_watched)) > 1e-6 * abs(p_part)]
-
-
 def antisymmetric(name: str) -> bool:
     return "asym" in name or any(k in name for k in ("_roll", "_yaw", "_y"))
 
@@ -409,7 +396,8 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             b[:, 1] *= -1
         i0 = int(round(t0 * 500))
         volts[i0:i0 + len(b)] = b
-        others = [] if block is None else _window_others(tm, article, density, float(U), volts, block, p_part, p_pre)
+        others = [] if block is None else window_roots(np.linalg.eigvals(tm.rfa.state_matrix(tm.basis, density, U)), 500.0,
+                                                       p_part, p_pre)
         ctrl = law
         floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
         p_watch = p_pre if law is None else closed_loop_root(em, float(U), density, law, p_pre)

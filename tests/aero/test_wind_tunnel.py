@@ -141,9 +141,8 @@ def test_the_partner_fit_models_the_other_roots_in_its_window():
     """A third root in the partner's window (configuration 0's pitch at 0.9 V_f: 0.440 Hz,
     damping 0.119, beside the watched 0.692 Hz / 0.0124 and the partner 0.851 Hz / 0.154) biases
     the two-root fit (damping ratio 7 % low here); fitted free from its pre-test pole (``others``, started 5 % off) the partner
-    comes back within 0.3 % in frequency and 3 % in damping ratio. ``window_roots`` on a two-mode
-    model finds the root a burst at the partner's frequency leaves in the window, and not a root
-    the drive cannot reach."""
+    comes back within 0.3 % in frequency and 3 % in damping ratio. ``window_roots`` picks those
+    others from the pre-test roots."""
     rate = 500.0
     pole = lambda z, f: complex(-z * 2 * np.pi * f, 2 * np.pi * f * np.sqrt(1 - z * z))  # noqa: E731
     p_w, p_p, p_3 = pole(0.0124, 0.692), pole(0.154, 0.851), pole(0.119, 0.440)
@@ -159,20 +158,10 @@ def test_the_partner_fit_models_the_other_roots_in_its_window():
     assert abs(pk.damping_ratio_of(two) / 0.154 - 1) > 0.05  # the two-root fit is off
     assert abs(got.imag) == pytest.approx(p_p.imag, rel=0.003)
     assert pk.damping_ratio_of(got) == pytest.approx(0.154, rel=0.03)
-    # window_roots: two uncoupled modes, one driven by the first input, the other by nothing.
-    A = np.zeros((4, 4))
-    for i, p in enumerate((p_p, p_3)):
-        A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[0, 1], [-abs(p) ** 2, 2 * p.real]]
-    B, C = np.zeros((4, 2)), np.eye(4)[[0, 2]]
-    B[1, 0] = B[3, 0] = 1.0
-    n = int(block[0] * rate)
-    force = np.zeros((n, 2))
-    force[:, 0] = np.sin(p_p.imag * np.arange(n) / rate)
-    roots = partner.window_roots(A, B, C, force, rate, block)
-    assert sorted((p for p, _ in roots), key=abs) == pytest.approx([p_3, p_p], rel=1e-9)
-    assert roots[0][1] >= roots[1][1] >= partner.WINDOW_ROOT_SHARE and sum(s for _, s in roots) == pytest.approx(1.0)
-    B[3, 0] = 0.0
-    assert [p for p, _ in partner.window_roots(A, B, C, force, rate, block)] == pytest.approx([p_p], rel=1e-9)
+    # window_roots: of the pre-test roots, the structural ones in the fit's band besides the pair.
+    lags = [complex(-3.0, 0.0), pole(0.6, 0.7)]  # an air lag's real root, one damped beyond WINDOW_MAX_ZETA
+    roots = [p_w, p_p, p_3, pole(0.005, 0.2), pole(0.14, 5.2), *lags]  # 5.2 Hz: above the band
+    assert partner.window_roots(roots + [r.conjugate() for r in roots], rate, p_p, p_w) == pytest.approx([p_3, pole(0.005, 0.2)])
 
 
 def test_the_linearised_twin_without_bearing_friction_has_the_p_methods_roots(tunnel_model, nominal):
@@ -325,14 +314,15 @@ def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
     assert test.flutter["tunnel: growth-rate zero crossing"] == pytest.approx(vf, rel=0.01)
     assert test.flutter["flutter margin on the pre-test roots (same speeds)"] == pytest.approx(vf, rel=0.03)
     # The margin's partner (heave, damping ratio 0.07-0.15), identified from its own burst and
-    # window, against the p-method's root at the same speed, at every subcritical speed (0.6-0.9
-    # V_f; measured: within 2.1 % in frequency and 0.006 in damping ratio; the partner read off
-    # the watched root's decay missed by up to 0.032 in damping ratio).
+    # window with the window's other roots modelled, against the p-method's root at the same
+    # speed, at every subcritical speed (0.6-0.9 V_f). Its frequency within 1 %; its damping ratio
+    # within 0.025: the armatures' bearing friction adds up to 0.02 at 0.9 V_f (README, The article
+    # in air; without it the fit is within 0.004, ``test_..._without_bearing_friction``).
     sub = [r for r in test.results if r.speed <= wt.SUBCRITICAL_FRACTION * vf * (1 + wt.SPEED_ROUNDING)]
     assert len(sub) == 4
     for r in sub:
-        assert abs(r.partner.imag) == pytest.approx(abs(r.predicted_partner.imag), rel=0.03)
-        assert pk.damping_ratio_of(r.partner) == pytest.approx(pk.damping_ratio_of(r.predicted_partner), abs=0.01)
+        assert abs(r.partner.imag) == pytest.approx(abs(r.predicted_partner.imag), rel=0.01)
+        assert pk.damping_ratio_of(r.partner) == pytest.approx(pk.damping_ratio_of(r.predicted_partner), abs=0.025)
     assert test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"] is not None
     rows = list(csv.DictReader(open(tmp_path / "wind_tunnel.csv")))
     assert len(rows) == 6 and set(rows[0]) == set(wt.WIND_TUNNEL_HEADER)
@@ -345,13 +335,43 @@ def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="unmet (README, The article in air): +3.25 % on configuration 0; the watched root's "
-                   "damping ratio identified at 0.6-0.7 V_f lies 0.005-0.01 above the p-method's")
 def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent(tunnel_config0):
     """Issue 16's target: the Zimmerman-Weissenburger margin on the identified roots from <= 0.9
-    V_f predicts the p-method's flutter speed within 3 % (configuration 0)."""
+    V_f predicts the p-method's flutter speed within 3 % (configuration 0), and the tunnel's own
+    crossing within 3 %."""
     test, _ = tunnel_config0
-    assert test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"] == pytest.approx(VF0, rel=0.03)
+    zw = test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"]
+    assert zw == pytest.approx(VF0, rel=0.03)
+    assert zw == pytest.approx(test.flutter["tunnel: growth-rate zero crossing"], rel=0.03)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="unmet (README, The article in air): configuration 5's margin on the identified roots "
+                   "has no zero; the armatures' bearing friction lifts the watched root's damping ratio at 0.6-0.7 V_f by "
+                   "0.009-0.012 above the friction-free twin's, which the identification recovers to 1e-4")
+def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent_in_configuration_5(tmp_path):
+    test = wt.run_wind_tunnel(5, [f * 30.23 for f in (0.6, 0.7, 0.8, 0.9)], tmp_path)
+    zw = test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"]
+    assert zw is not None and zw == pytest.approx(test.watched.speed, rel=0.03)
+
+
+@pytest.mark.slow
+def test_the_identification_recovers_the_roots_of_the_twin_without_bearing_friction(tmp_path, monkeypatch):
+    """The identification's own error, on the twin whose sampled map has the p-method's roots to
+    1e-4 once the armatures' bearing friction is taken out (``twin_roots``; friction has no
+    linearisation about rest): configuration 0 at 0.6-0.9 V_f, the watched root's 20 s ERA within
+    0.1 % in frequency and 5e-4 in damping ratio, the partner's window fit within 0.5 % and 0.005,
+    and the margin's prediction within 1 % of the p-method's flutter speed."""
+    from rig.hardware import actuators
+
+    monkeypatch.setitem(actuators.NOMINAL, "stiction_n", 0.0)
+    test = wt.run_wind_tunnel(0, [f * VF0 for f in (0.6, 0.7, 0.8, 0.9)], tmp_path)
+    for r in test.results:
+        assert r.frequency_hz * 2 * np.pi == pytest.approx(r.predicted.imag, rel=1e-3)
+        assert r.damping_ratio == pytest.approx(pk.damping_ratio_of(r.predicted), abs=5e-4)
+        assert abs(r.partner.imag) == pytest.approx(r.predicted_partner.imag, rel=5e-3)
+        assert pk.damping_ratio_of(r.partner) == pytest.approx(pk.damping_ratio_of(r.predicted_partner), abs=5e-3)
+    assert test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"] == pytest.approx(VF0, rel=0.01)
 
 
 @pytest.mark.slow
