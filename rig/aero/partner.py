@@ -5,8 +5,8 @@ heave in configuration 0), damped several times more: it is gone within seconds 
 the watched root's frequency, so the watched root's 20 s decay holds little of it.
 At subcritical speeds in the open loop the run therefore starts with a burst at the partner's
 pre-test frequency and a free-decay window of a few of its time constants (``partner_block``),
-and the partner's pole is fitted on that window with the watched root known
-(``identify_partner``).
+and the partner's pole is fitted on that window with the watched root known and the window's
+other roots modelled (``identify_partner``, ``window_roots``).
 """
 
 from __future__ import annotations

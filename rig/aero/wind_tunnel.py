@@ -17,7 +17,8 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    **The margin's partner** (the pre-test choice, ``_partner_mode``): at subcritical speeds in the
    open loop, a burst at the partner's pre-test frequency and a free decay of five of its time
    constants come before the watched root's burst (``partner_block``), and the partner's pole is
-   fitted on that window with the watched root held at its identified pole (``identify_partner``,
+   fitted on that window with the watched root held at its identified pole and the window's other
+   structural pre-test roots fitted free beside it (``identify_partner``, ``window_roots``,
    ``rig.aero.partner``).
    The heavily damped partner is gone within seconds of a burst at the watched root's frequency,
    so the watched root's 20 s decay holds little of it.
