@@ -88,3 +88,94 @@ def envelope_growth(encoders: np.ndarray, start: int, period_n: int, floor_m: np
     if len(t) < 2:
         return None
     return float(np.polyfit(t, logs, 1)[0])
+
+
+def online_growth(encoders: np.ndarray, period_n: int, floor_m: np.ndarray) -> float | None:
+    """The interlock's on-line growth estimate with a law on (1/s, or None when it cannot tell):
+    ``envelope_growth`` on the free decay so far (``encoders`` (n, 4) m from the interlock's
+    start), the run's own verdict, counted under ``estimate_counts``. The on-line ERA it replaces
+    read the closed loop's beating estimator and regulator poles as growth while the envelope fell
+    (README, Active flutter suppression)."""
+    if not estimate_counts(encoders, period_n, floor_m):
+        return None
+    return envelope_growth(encoders, 0, period_n, floor_m)
+
+
+# A law-on run's burst (``burst_volts``): the first period after it at this multiple of the law's
+# floor on its largest channel (the run is identified only if it stands out by FLOOR_FACTOR; a
+# second factor 2 for the model's error); the raise above the open loop's burst bounded where
+# MODEL_MARGIN x the predicted peak stroke plus three floor RMS reaches the end stop (the same
+# factor 2 on the model's prediction); at most the calibrated range's top.
+BURST_FLOOR_RATIO = 2 * FLOOR_FACTOR
+MODEL_MARGIN = 2.0
+BURST_MIN_V = 1.0
+BURST_MAX_V = 5.0
+GUSTS = ("gust_left", "gust_right")
+
+
+def burst_response(em: emulation.EmulationModel, speed: float, density: float, law, frequency_hz: float, burst_s: float,
+                   opposed: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(first-period RMS (4,), peak (4,)) of the four stinger strokes (m per newton of burst force
+    amplitude) in the rig's sampled loop on the configuration's model at ``speed`` with ``law``
+    (``suppression.sampled_plant`` closed as ``closed_loop_poles`` closes it; noise-free): a sine
+    of 1 N at ``frequency_hz`` for ``burst_s`` on the gust pair (in opposition when ``opposed``),
+    held over each sample, then free; the accelerometers the law reads see the held gust force
+    through their mass-line feedthrough (at the pendulum's frequency as large as the motion's own
+    acceleration, so the law answers the burst directly). The RMS over the first period after the
+    burst, the peak over the burst and that period."""
+    from rig.hardware.accelerometers import BANDWIDTH_HZ
+    from rig.model.article import STINGERS
+
+    dt = suppression.DT
+    p = suppression.sampled_plant(em, speed, density)
+    gusts = [STINGERS.index(s) for s in GUSTS]
+    shape = np.array([1.0, -1.0 if opposed else 1.0])
+    a = np.exp(-2 * np.pi * BANDWIDTH_HZ * dt)
+    feed = (1 - a) * np.asarray(suppression.aeroelastic_ss(em, speed, density, stingers=gusts).D) @ shape
+    bg = p.Bw[:, gusts] @ shape
+    Ak, Bk, Ck, Dk = (np.asarray(m, dtype=float) for m in (law.A, law.B, law.C, law.D))
+    ns = p.C.shape[0]
+    isx = slice(p.A.shape[0] - 4 - ns, p.A.shape[0] - 4)  # z = [x, s_prev, c_prev, c_prev2] (sampled_plant)
+    n_burst = int(round(burst_s / dt))
+    n_period = max(1, int(round(1 / (frequency_hz * dt))))
+    z, xc, f_prev = np.zeros(p.A.shape[0]), np.zeros(Ak.shape[0]), 0.0
+    out = np.zeros((n_burst + n_period, p.Cz.shape[0]))
+    for k in range(len(out)):
+        out[k] = p.Cz @ z
+        s = p.C @ z + feed * f_prev  # the filtered accelerometers, the gust force held as they are sampled
+        u = Ck @ xc + Dk @ s
+        f = float(np.sin(2 * np.pi * frequency_hz * k * dt)) if k < n_burst else 0.0
+        z = p.A @ z + p.B @ u + bg * f
+        z[isx] = s
+        xc = Ak @ xc + Bk @ s
+        f_prev = f
+    return out[n_burst:].std(axis=0), np.abs(out).max(axis=0)
+
+
+def burst_volts(calibration, response: tuple[np.ndarray, np.ndarray], floor_m: np.ndarray,
+                half_stroke_m: float = suppression.HALF_STROKE_M) -> tuple[float, dict]:
+    """(the burst's amplitude in V, what sized it) of a law-on run: the force that puts the first
+    period after the burst at ``BURST_FLOOR_RATIO`` x the floor ``floor_m`` (4,) m RMS on the
+    largest channel's ratio, and the force at which ``MODEL_MARGIN`` x a stroke's predicted peak
+    plus three floor RMS reaches ``half_stroke_m`` (``response``: ``burst_response``, per newton),
+    each through the calibration's sine-amplitude curves of the gust pair (the first the volts
+    both gusts need, the second the volts either reaches it with). The burst is the first, bounded
+    by the second and ``BURST_MAX_V``, and never under the open loop's ``BURST_MIN_V`` (the sizing
+    only raises it)."""
+    from rig.model.article import STINGERS
+
+    rms, peak = (np.asarray(r, dtype=float) for r in response)
+    floor = np.maximum(np.asarray(floor_m, dtype=float), 1e-12)
+    cols = [STINGERS.index(s) for s in GUSTS]
+
+    def volts(force_n: float) -> np.ndarray:
+        f = np.zeros(len(STINGERS))
+        f[cols] = max(force_n, 0.0)
+        return calibration.force_to_volts(f)[cols]
+
+    f_floor = BURST_FLOOR_RATIO / float(np.max(rms / floor))
+    f_stroke = float(np.min((half_stroke_m - 3 * floor) / np.maximum(MODEL_MARGIN * peak, 1e-15)))
+    v_floor, v_stroke = float(np.max(volts(f_floor))), float(np.min(volts(f_stroke)))
+    v = max(BURST_MIN_V, min(v_floor, v_stroke, BURST_MAX_V))
+    return v, {"burst_floor_v": v_floor, "burst_stroke_v": v_stroke, "burst_floor_force_n": f_floor,
+               "burst_stroke_force_n": f_stroke}

@@ -28,8 +28,11 @@ accelerometer covariance. The design airspeed is the test's (``scheduled``: the 
 each tunnel speed, gain scheduling on dynamic pressure as flight flutter-suppression systems do).
 
 ``hinf`` is the robust design (FS-Hinf): discrete H-infinity on the same plant and weights with
-the thesis's modal-delta channel added (each table mode's stiffness w_k^2 (1 + 2 U_k delta), the
-measured U), designed on the nominal configuration only, so the sandbags are uncertainty to it.
+the thesis's modal-delta channel added (each uncertain mode's stiffness w_k^2 (1 + 2 U_k delta)),
+designed on the nominal configuration only, so the sandbags are uncertainty to it. Its U is the
+robust flutter margin's (``design_U``: ``[uncertainty] flutter_margin_U``, by default the measured
+U on the six table modes and the twin's fit on the six suspension modes): one sandbag family for
+the margin and the robust design, the bags' effect on the pendulum modes included.
 ``FS-LQG-nominal`` is FS-LQG on the nominal configuration, the comparison without the delta.
 """
 
@@ -37,6 +40,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
@@ -51,6 +55,22 @@ HALF_STROKE_M = 0.0127 / 2  # [stinger] stroke: the armature rests mid-stroke
 FORCE_RANGE_N = 4.75  # 1 N/V above the 0.25 V deadzone at 5 V (rig.hardware.actuators)
 FORCE_ERROR_N = 0.75  # the wind tunnel's 1 V gust burst through 1 N/V less the deadzone
 ROLLOFF_HZ = 3.0
+
+
+def design_U(parameters=None, configurations=None) -> dict[str, float]:
+    """FS-Hinf's design uncertainty {mode name: U}: the robust flutter margin's
+    (``rig.analysis.mode_uncertainty.flutter_table`` under ``[uncertainty] flutter_margin_U`` of
+    the ``parameters`` file, on the survey of the ``configurations`` file; None: the model's),
+    computed once per process for the files' contents (a campaign's tasks carry them as text)."""
+    from rig.analysis import mode_uncertainty as mu
+
+    key = tuple(None if f is None else Path(f).read_text() for f in (parameters, configurations))
+    if key not in _DESIGN_U:
+        _DESIGN_U[key] = mu.flutter_U(mu.flutter_table(mu.survey(parameters, configurations), mu.flutter_rule(parameters)))
+    return dict(_DESIGN_U[key])
+
+
+_DESIGN_U: dict = {}
 
 
 class DesignLimitError(ValueError):
@@ -265,7 +285,8 @@ def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str
          output_rolloff_hz: float | None = 10.0):
     """The FS-Hinf law at ``speed`` (m/s): discrete H-infinity (slycot SB10DD, the central
     controller at ``margin`` x the least gamma found by bisection) on the design plant with the
-    modal-delta channel of the thesis's measured U (the sandbag uncertainty) beside FS-LQG's
+    modal-delta channel of ``U`` ({mode name: U}; default ``design_U()``, the robust margin's:
+    the sandbag uncertainty) beside FS-LQG's
     weights (stroke, force range, force error, accelerometer noise), the force range's weight
     rising tenfold above the design model's top mode (the unmodelled modes above it), then the
     roll-off in front and, as the thesis did after its H-infinity synthesis, a second-order roll-off
@@ -276,9 +297,7 @@ def hinf(em: emulation.EmulationModel, speed: float, density: float, U: dict[str
     Returns (controller, gamma)."""
     from slycot import sb10dd
 
-    from rig.analysis.lft import measured_U
-
-    U = measured_U() if U is None else U
+    U = design_U() if U is None else U
     dp = design_plant(em, speed, density, rolloff_hz)
     n0 = dp.A.shape[0]
     Bd, Cd = delta_channel(em, speed, density, U, n0)
@@ -428,17 +447,20 @@ class Superposed:
         return f
 
 
-def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel | None, density: float):
+def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel | None, density: float,
+              U: dict[str, float] | None = None):
     """speed -> the named suppression law at that speed: ``FS-LQG`` on the tested
     configuration's own model ``em``; ``FS-LQG-nominal`` and the robust ``FS-Hinf`` on
-    ``nominal`` (configuration 0's: the design does not know the sandbags)."""
+    ``nominal`` (configuration 0's: the design does not know the sandbags); ``U`` FS-Hinf's
+    design uncertainty (default ``design_U()``, the model's parameter file's)."""
     if name not in NAMES:
         raise ValueError(f"suppression controller {name!r}: expected one of {', '.join(NAMES)}")
     model = em if name == "FS-LQG" else nominal
     if model is None:
         raise ValueError(f"{name}: needs the nominal configuration's model")
     if name == "FS-Hinf":
-        return lambda U: hinf(model, float(U), density, name=name)[0]
+        U = design_U() if U is None else U
+        return lambda V: hinf(model, float(V), density, U, name=name)[0]
     return lambda U: lqg(model, float(U), density, name=name)
 
 
@@ -467,7 +489,7 @@ def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0,
         em = nominal if c == 0 else model(c)
         out[(c, "none")] = (*closed_loop_flutter(em, rho, np.arange(speeds[0] - 5, speeds[0] + 15, 0.25), lambda U: None), "")
         for law in laws:
-            design, done = scheduled(law, em, nominal, rho), []
+            design, done = scheduled(law, em, nominal, rho, U=design_U(parameters) if law == "FS-Hinf" else None), []
 
             def tracked(U, design=design, done=done):
                 ctrl = design(U)

@@ -4,7 +4,8 @@ At each air speed the rig runs as it is (stingers attached, accelerometers, enco
 interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics hook:
 
 1. **Excitation**: a sine burst on the gust stingers (``rig.experiment.signals``' sine dwell,
-   ``BURST_CYCLES`` cycles at ``BURST_V``), at the frequency the pre-test analysis (the p-method on
+   ``BURST_CYCLES`` cycles at ``BURST_V``; with a suppression law on, sized to the law's noise floor
+   within the stroke, ``law_on.burst_volts``), at the frequency the pre-test analysis (the p-method on
    the same RFA) gives the watched root at that speed, in phase on the two gusts for a symmetric
    root and in opposition for an antisymmetric one; then zero drive for ``decay_s``.
 2. **Identification** of the free decay (from 1 s after the burst): the eigensystem realisation
@@ -50,7 +51,8 @@ import numpy as np
 
 from rig.tables import write_csv
 from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
-from rig.aero.law_on import AT_FLOOR, closed_loop_root, envelope_growth, estimate_counts, law_force_lookup
+from rig.aero import law_on
+from rig.aero.law_on import AT_FLOOR, closed_loop_root, envelope_growth, law_force_lookup
 from rig.aero.partner import identify_partner, partner_block
 
 WIND_TUNNEL_HEADER = ("config", "mode", "controller", "speed_m_s", "frequency_hz", "damping_ratio", "growth_rate_1_s", "status")
@@ -256,15 +258,16 @@ def flutter_interlock(burst_s: float, p_pre: complex, rate_hz: float = 500.0, fl
     result) on the free decay from 1 s after the burst (``burst_s``), the identification's start,
     first after ``ONLINE_FIRST_PERIODS`` periods of the pre-test root ``p_pre`` (1/s), then every
     period; stopped at ``ONLINE_CONFIRM`` positive estimates in a row. With a law's noise floor
-    ``floor_m`` (4,) m RMS, an estimate counts only under ``estimate_counts``' rules."""
+    ``floor_m`` (4,) m RMS the estimate is the envelope's instead (``law_on.online_growth``, the
+    run's own verdict), counted under ``estimate_counts``' rules."""
     from rig import experiment
 
     period = 2 * np.pi / abs(p_pre.imag)
     period_n = max(1, int(round(period * rate_hz)))
 
     def estimate(encoders: np.ndarray) -> float | None:
-        if not estimate_counts(encoders, period_n, floor_m):
-            return None
+        if floor_m is not None:
+            return law_on.online_growth(encoders, period_n, floor_m)
         ident = identify_decay(encoders, rate_hz, 0, p_pre)
         return None if ident is None else ident.growth_rate
 
@@ -370,8 +373,10 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     partner_name = None if partner is None else p_rfa.names[partner]
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
     design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
-        controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density)
+        controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density,
+        U=suppression.design_U(parameters, configurations) if controller == "FS-Hinf" else None)
     laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
+    calibration = experiment.Rig(article).actuator_calibration if any(law is not None for law in laws) else None
     out = Path(out)
     results, files = [], []
     for U, law in zip(speeds, laws):
@@ -391,13 +396,18 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             if antisymmetric(partner_name):
                 pb[:, 1] *= -1
             volts[:len(pb)] = pb
-        b = signals.sine_dwell(burst_s, BURST_V, frequency_hz=f_burst)
+        floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
+        # A law-on run's burst is sized to the law's predicted floor within the stroke (law_on.burst_volts).
+        amp, sizing = BURST_V, {}
+        if floor is not None:
+            amp, sizing = law_on.burst_volts(calibration, law_on.burst_response(
+                em, float(U), density, law, f_burst, burst_s, antisymmetric(watched.name)), floor)
+        b = signals.sine_dwell(burst_s, amp, frequency_hz=f_burst)
         if antisymmetric(watched.name):
             b[:, 1] *= -1
         i0 = int(round(t0 * 500))
         volts[i0:i0 + len(b)] = b
         ctrl = law
-        floor = None if law is None else suppression.noise_floor(em, float(U), density, law)
         p_watch = p_pre if law is None else closed_loop_root(em, float(U), density, law, p_pre)
         limits = flutter_interlock(t0 + burst_s, p_watch, floor_m=floor)
         if mode == "truth":
@@ -408,7 +418,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             emu, rig_ = emulated_rig(em, article, float(U), density, volts, interlock=limits, match=match, force_lookup=lookup)
             ctrl = emu if ctrl is None else suppression.Superposed(emu, ctrl)
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
-        meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
+        meta = {"excitation": "sine-burst", "amplitude_v": amp, "burst_frequency_hz": f_burst, "burst_s": burst_s, **sizing,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
                 "wind_tunnel_mode": mode, "run_name": name, **({"aero_load_hold": hold} if mode == "truth" else {}),
                 "encoder_noise_floor_m": None if floor is None else [float(x) for x in floor],

@@ -61,9 +61,10 @@ HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "flutter_frequenc
 POINT_HEADER = (*wt.WIND_TUNNEL_HEADER, "run_status", "run_key")
 PREDICTION_STEP = 0.05  # x V_f, the closed-loop prediction's speed grid
 FORMAT_VERSION = 2  # 2: the points record their force lookup (a law's commands through the deadzone inverse)
-# How a law-on run's verdict is reached (rig.aero.wind_tunnel.envelope_growth above the law's noise
-# floor): in the law points' keys, so a folder run before it re-runs them.
-LAW_VERDICT = "envelope above the noise floor"
+# How a law-on run is excited and judged (rig.aero.law_on: the burst sized to the law's noise floor
+# within the stroke, the on-line and final verdicts the envelope's above the floor; FS-Hinf's design
+# uncertainty the robust margin's): in the law points' keys, so a folder run before it re-runs them.
+LAW_VERDICT = "burst sized to the floor, envelope verdict on-line and after; FS-Hinf on the margin's U"
 
 
 class FlutterCampaignError(ValueError):
@@ -222,14 +223,16 @@ class _Files:
         self._tmp.cleanup()
 
 
-def _design(label: str, ctrl: dict, arg, em, nominal, density: float):
-    """speed -> the loop's controller (None for the open loop), as run_wind_tunnel runs it."""
+def _design(label: str, ctrl: dict, arg, em, nominal, density: float, parameters=None, configurations=None):
+    """speed -> the loop's controller (None for the open loop), as run_wind_tunnel runs it (FS-Hinf's
+    design uncertainty from the task's ``parameters`` and ``configurations`` files)."""
     from rig.experiment import load_controller
 
     if ctrl["kind"] == "open loop":
         return lambda U: None
     if ctrl["kind"] == "suppression":
-        return suppression.scheduled(label, em, nominal, density)
+        U = suppression.design_U(parameters, configurations) if label == "FS-Hinf" else None
+        return suppression.scheduled(label, em, nominal, density, U=U)
     fixed = load_controller(arg)
     return lambda U: fixed
 
@@ -268,7 +271,7 @@ def predict(task: dict) -> dict:
                 nominal = em if cid == 0 else _nominal_model(setup, prm)
             with _Files(task, label) as (_, _, arg, _d2):
                 try:
-                    v, f = suppression.closed_loop_flutter(em, density, grid, _design(label, ctrl, arg, em, nominal, density))
+                    v, f = suppression.closed_loop_flutter(em, density, grid, _design(label, ctrl, arg, em, nominal, density, ppath, cpath))
                 except (ValueError, TypeError, np.linalg.LinAlgError) as exc:  # a loop the model cannot close (sizes)
                     out["loops"][label] = (None, None, f"no model prediction ({type(exc).__name__}: {exc})")
                     continue

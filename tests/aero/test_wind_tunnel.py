@@ -210,6 +210,45 @@ def test_envelope_growth_above_the_floor():
     assert law_on.envelope_growth(enc(1e-4 * sine), 0, n_p, FLOOR) is None
 
 
+def test_the_law_on_online_estimate_is_the_envelopes():
+    """With a law on the interlock's estimate is the envelope's (``online_growth``): two decaying
+    roots 0.06 Hz apart above the floor (the closed loop's beating poles, which the on-line ERA
+    read as growth), on the beat's rise (so ``estimate_counts`` lets it count), give a negative
+    rate; a growth above the floor a positive one near its rate; a record at the floor none."""
+    t, n_p, enc = law_on_record(12, 5)
+    beating = enc(2e-3 * (np.exp(-0.05 * t) * np.sin(2 * np.pi * 0.7 * t) + 0.8 * np.exp(-0.1 * t) * np.sin(2 * np.pi * 0.64 * t)))
+    growing = enc(5e-4 * np.exp(0.05 * t) * np.sin(2 * np.pi * 0.7 * t))
+    assert law_on.estimate_counts(beating, n_p, FLOOR)
+    assert law_on.online_growth(beating, n_p, FLOOR) < 0
+    assert law_on.online_growth(growing, n_p, FLOOR) == pytest.approx(0.05, abs=0.015)
+    assert law_on.online_growth(enc(np.zeros(len(t))), n_p, FLOOR) is None
+
+
+class _LinearCalibration:
+    """A gust calibration of 1 N/V above a 0.25 V deadzone (force_to_volts only)."""
+
+    def force_to_volts(self, f):
+        f = np.asarray(f, dtype=float)
+        return np.where(f > 0, 0.25 + f, 0.0)
+
+
+def test_a_law_on_burst_is_sized_to_the_floor_within_the_stroke():
+    """``burst_volts``: the force that puts the first period at BURST_FLOOR_RATIO x the floor on
+    the best channel, capped where MODEL_MARGIN x the predicted peak plus three floor RMS reaches
+    the end stop and at 5 V, never under the open loop's 1 V."""
+    cal, floor, half = _LinearCalibration(), np.full(4, 1e-4), 6.35e-3
+    rms, peak = np.array([1e-4, 2e-4, 1e-4, 1e-4]), np.full(4, 3e-4)  # m per N
+    v, why = law_on.burst_volts(cal, (rms, peak), floor, half_stroke_m=half)
+    assert why["burst_floor_force_n"] == pytest.approx(law_on.BURST_FLOOR_RATIO / 2.0)
+    assert v == pytest.approx(max(0.25 + law_on.BURST_FLOOR_RATIO / 2.0, law_on.BURST_MIN_V))
+    v, _ = law_on.burst_volts(cal, (rms / 10, 3 * peak), floor, half_stroke_m=half)  # the floor asks for 20 N
+    assert v == pytest.approx(0.25 + (half - 3e-4) / (law_on.MODEL_MARGIN * 9e-4))
+    v, _ = law_on.burst_volts(cal, (rms / 10, peak / 10), floor, half_stroke_m=half)
+    assert v == law_on.BURST_MAX_V
+    assert law_on.burst_volts(cal, (rms * 100, peak), floor, half_stroke_m=half)[0] == law_on.BURST_MIN_V
+    assert law_on.burst_volts(cal, (rms / 10, peak * 100), floor, half_stroke_m=half)[0] == law_on.BURST_MIN_V
+
+
 def test_era_recovers_a_damped_pair():
     fs, t = 50.0, np.arange(1000) / 50.0
     p = complex(-0.05, 2 * np.pi * 0.7)
