@@ -119,6 +119,20 @@ def test_fs_hinf_stabilises_the_model_above_its_flutter_speed(emulation_model):
     assert Bd.shape[1] == Cd.shape[0] == 1  # modes the basis lacks are skipped
 
 
+def test_fs_hinf_designs_on_the_robust_margins_uncertainty(emulation_model):
+    """FS-Hinf's U is the robust flutter margin's (``[uncertainty] flutter_margin_U``, the model's
+    "twin"): the six table modes and the six suspension modes, every one a mode of the design
+    basis, so the delta channel carries all twelve."""
+    from rig.analysis import mode_uncertainty as mu
+
+    em, aero = emulation_model
+    U = S.design_U()
+    assert U == mu.flutter_U(mu.flutter_table(mu.survey(), mu.flutter_rule()))
+    assert sum(n.startswith("suspension_") for n in U) == 6 and len(U) == 12
+    Bd, Cd = S.delta_channel(em, 35.0, aero["density"], U, S.sampled_plant(em, 35.0, aero["density"]).A.shape[0])
+    assert Bd.shape[1] == Cd.shape[0] == 12
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["FS-LQG", "FS-Hinf"])
 def test_suppression_on_the_rig_decays_at_1p2_times_the_open_loop_flutter_speed(tmp_path, law):
