@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from rig.aero import wind_tunnel as wt
 from rig.campaign import flutter_campaign as fc
 from rig.io import atomic_write_text
 from rig.tables import markdown
@@ -106,8 +107,11 @@ def report_markdown(result: fc.FlutterCampaignResult) -> str:
     text = [
         "# Flutter campaign (the virtual wind tunnel, issue 17 item 5)\n",
         f"Configurations {', '.join(map(str, configs))}; modes {', '.join(modes)}; loops {', '.join(controllers)}. "
-        f"Each run: a {3}-cycle 1 V sine burst on the gusts at the pre-test root's frequency, {spec.decay_s:g} s of free decay, "
-        f"ERA on the encoders (`rig.aero.wind_tunnel`); seed {spec.seed}; at most {spec.max_runs} runs per series, the search "
+        f"Each run: a {wt.BURST_CYCLES}-cycle sine burst on the gusts at the pre-test root's frequency ({wt.BURST_V:g} V; with a "
+        "law on, sized to the law's predicted noise floor within the stroke, `rig.aero.law_on.burst_volts`, its volts in each "
+        f"run's amplitude_v), {spec.decay_s:g} s of free decay, "
+        "ERA on the encoders, with a law on the envelope above the floor (`rig.aero.wind_tunnel`); "
+        f"seed {spec.seed}; at most {spec.max_runs} runs per series, the search "
         f"up to {spec.max_factor:g} x the open loop's p-method flutter speed.\n",
         f"{counts['ran']} runs ran, {counts['reused']} reused from the folder, {counts['failed']} failed; "
         f"{counts['wall_s']:.1f} s wall on {result.executor}; the runs of these series cost {counts['cpu_s']:.0f} CPU s "

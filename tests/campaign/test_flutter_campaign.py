@@ -168,9 +168,10 @@ def test_full_flutter_campaign_every_series_found_and_the_open_loop_on_the_p_met
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 17's targets, unmet (README, Active flutter suppression): FS-Hinf +0.3 % "
-                   "in configuration 3 (truth); FS-LQG established only to +16.4 % in configuration 0 (emulated); "
-                   "the emulated open loop of configuration 5 5.6 % below the truth by this search")
+@pytest.mark.xfail(strict=True, reason="issue 17's targets, unmet (README, Active flutter suppression): FS-Hinf +0.4 % "
+                   "in configuration 3 (truth; designed on the margin's U, not robust in the mu sense); FS-LQG established "
+                   "only to +16.4 % in configuration 0 (emulated; the floor's burst beyond the stroke bound); the emulated "
+                   "open loop of configuration 5 an upper bound, < 22.17 m/s (the aileron armature at its stroke)")
 def test_issue_targets_suppression_20_percent_and_emulation_3_percent(full_campaign):
     _, rows = full_campaign
     idx = {(r["config"], r["mode"], r["controller"]): r for r in rows}
