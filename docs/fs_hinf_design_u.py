@@ -8,22 +8,10 @@ controller's), and the growth rate (1/s) and frequency (Hz) of the least damped 
 sampled loop on configuration 3's own model and on configuration 0's.
 """
 
-import rig
-from rig.aero import emulation, ironbird, suppression as S, tunnel
+from rig.aero import suppression as S
 from rig.analysis.lft import measured_U
-from rig.model import params as pm
 
-prm = pm.load()
-aero = ironbird.aero_parameters(prm.source)
-rho = aero["density"]
-setup = ironbird.FlutterSetup(prm, aero, aero["mach"], rho, [10.0, 20.0])
-
-
-def model(c):
-    article = rig.build_article(prm, setup.configuration(c))
-    return emulation.build(tunnel.build(setup, c, article), article)
-
-
+rho, model = S.configuration_models()
 nominal, cfg3 = model(0), model(3)
 for name, U in (("thesis U (table modes)", measured_U()), ("margin U (twin: + suspension)", S.design_U())):
     for V in (30.0, 31.24, 33.0, 35.7):

@@ -464,25 +464,31 @@ def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.Emulat
     return lambda U: lqg(model, float(U), density, name=name)
 
 
-def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0, 2.0), parameters=None):
-    """The analysis's closed-loop flutter speeds: {(config, law): (speed m/s or None, frequency Hz
-    or None, note)}, each law redesigned at every speed of ``speeds`` (m/s) and closed on the
-    configuration's own aeroelastic model in the rig's sampled loop; law "none" is the open loop
-    (on a 0.25 m/s grid). A law that cannot be designed at a speed ends its search there (note
-    "design limit")."""
+def configuration_models(parameters=None):
+    """(the [aero] density in kg/m^3, config -> that configuration's ``EmulationModel``) of the
+    ``parameters`` file (None: the model's)."""
     import rig
     from rig.aero import ironbird, tunnel
     from rig.model import params as pm
 
     prm = pm.load(parameters) if parameters else pm.load()
     aero = ironbird.aero_parameters(prm.source)
-    rho = aero["density"]
-    setup = ironbird.FlutterSetup(prm, aero, aero["mach"], rho, [10.0, 20.0])
+    setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], [10.0, 20.0])
 
-    def model(c):
+    def model(c: int) -> emulation.EmulationModel:
         article = rig.build_article(prm, setup.configuration(c))
         return emulation.build(tunnel.build(setup, c, article), article)
 
+    return aero["density"], model
+
+
+def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0, 2.0), parameters=None):
+    """The analysis's closed-loop flutter speeds: {(config, law): (speed m/s or None, frequency Hz
+    or None, note)}, each law redesigned at every speed of ``speeds`` (m/s) and closed on the
+    configuration's own aeroelastic model in the rig's sampled loop; law "none" is the open loop
+    (on a 0.25 m/s grid). A law that cannot be designed at a speed ends its search there (note
+    "design limit")."""
+    rho, model = configuration_models(parameters)
     nominal = model(0)
     out = {}
     for c in configs:
