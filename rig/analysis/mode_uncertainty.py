@@ -73,14 +73,15 @@ def max_hz(parameters=None) -> float:
                              f"a number above the suspension's {RIGID_BODY_LIMIT_HZ} Hz", parameters)
 
 
-def flutter_rule(parameters=None) -> str:
-    """``[uncertainty] flutter_margin_U`` of the parameter file: one of ``FLUTTER_RULES``, validated."""
+def flutter_rule(parameters=None, key: str = "flutter_margin_U", rules=FLUTTER_RULES) -> str:
+    """``[uncertainty] <key>`` of the parameter file (default the margin's ``flutter_margin_U``): one
+    of ``rules``, validated (``fs_hinf_design_U``: one of ``U_RULES``)."""
     path, table = _table(parameters)
-    item = table.get("flutter_margin_U")
+    item = table.get(key)
     value = item.get("value") if isinstance(item, dict) else None
-    if value not in FLUTTER_RULES or not item.get("status") or not item.get("source"):
-        raise UncertaintyParameterError(f"{path}: [uncertainty] flutter_margin_U: {item!r}; need {{ value = one of "
-                                        f"{FLUTTER_RULES}, status = ..., source = ... }}")
+    if value not in rules or not item.get("status") or not item.get("source"):
+        raise UncertaintyParameterError(f"{path}: [uncertainty] {key}: {item!r}; need {{ value = one of "
+                                        f"{rules}, status = ..., source = ... }}")
     return value
 
 
