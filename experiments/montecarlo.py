@@ -22,12 +22,13 @@ The predicted margins are the robustness analysis's modal-delta sweep (``rig.ana
 each controller's design model with the thesis's measured U; each draw's delta is fitted to its
 surveyed table-mode frequencies against the nominal configuration's (least squares).
 
-    ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K] [--flutter-uncertainty bags|thesis|twin]
+    ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K] [--flutter-uncertainty bag-set|bags|thesis|twin]
 
 The article in air instead (``rig.campaign.flutter_margin``): the p-method flutter of each draw, of
 the seven configurations, and the robust flutter margin over the modal delta (configuration 0,
-the uncertainty of ``[uncertainty] flutter_margin_U`` or --flutter-uncertainty: "bags", the two
-wings' bags' matrices on the nominal flutter modes fitted by the thesis's rule (delta in [0, 1]
+the uncertainty of ``[uncertainty] flutter_margin_U`` or --flutter-uncertainty: "bag-set", the set
+of loadings the draws come from (one bag per wing, each member's own matrices on the nominal modes,
+its worst case searched: an upper bound); "bags", the two wings' bags' matrices on the nominal flutter modes fitted by the thesis's rule (delta in [0, 1]
 per wing); "twin", the measured U and the twin's fit on the suspension modes; or "thesis", the
 measured U only; repeated scalar and independent deltas), for the first instability and the wings' flutter (poles above 2 Hz); writes
 DIR/flutter_uncertainty.csv (the U used), DIR/montecarlo_flutter.csv (per draw),
@@ -62,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plots", choices=("on", "off"), default="on")
     p.add_argument("--wind-tunnel", action="store_true", help="flutter of the draws in air and the robust flutter margin")
     p.add_argument("--speed", type=float, default=None, help="with --wind-tunnel: air speed at which stability is counted (m/s)")
-    p.add_argument("--flutter-uncertainty", choices=("bags", "thesis", "twin"), default=None,
+    p.add_argument("--flutter-uncertainty", choices=("bag-set", "bags", "thesis", "twin"), default=None,
                    help="with --wind-tunnel: the margin's uncertainty (default the parameter file's [uncertainty] flutter_margin_U)")
     add_loop_arguments(p)
     return p

@@ -317,7 +317,8 @@ class RobustFlutter:
     ``robust_speed`` (m/s), ``robust_frequency_hz`` and ``delta`` (scalar for "repeated", one per
     uncertain mode for "independent", ``modes`` order) of the worst case found; ``bound``: "exact"
     (repeated, to the grids) or "upper" (independent: the true worst-case speed is at or below);
-    ``samples``: the (delta, speed) pairs evaluated; ``band_hz``; ``closed_loop``."""
+    ``samples``: the (delta, speed) pairs evaluated; ``band_hz``; ``closed_loop``; ``member``: the
+    worst case's ``Configuration`` where the uncertainty is a set of loadings (``rig.aero.bag_set``)."""
 
     structure: str
     nominal_speed: float
@@ -332,6 +333,7 @@ class RobustFlutter:
     closed_loop: bool
     samples: tuple[tuple, ...]
     evaluations: int
+    member: object = None
 
     @property
     def margin(self) -> float:

@@ -17,7 +17,8 @@ table modes only), ``"twin"`` (those, and the same definition fitted on the twin
 the six suspension modes below ``RIGID_BODY_LIMIT_HZ``, which the flutter analysis retains; the
 bags' added mass and moment move these pendulum modes) or ``"bags"`` (not a U: the bags' mass,
 damping and stiffness matrices on the nominal flutter modes fitted by the same rule,
-``rig.aero.bag_flutter``). Its suspension modes are named as the
+``rig.aero.bag_flutter``) or ``"bag-set"`` (not a U: the set of sandbag loadings the Monte Carlo
+draws from, each member's own matrices on the nominal modes, ``rig.aero.bag_set``). Its suspension modes are named as the
 flutter analysis names them (``suspension_<dof>``, ``rig.model.modal.suspension_name``).
 
 Mode names are those of ``rig.analysis.modal_model.rig_model`` (``mode_<i>``: the nominal
@@ -39,8 +40,8 @@ from rig.model.reference import CONFIG_IDS, MODE_NAMES
 from rig.paths import DEFAULT_PARAMETERS
 
 TRACK_HZ_FACTOR = 1.5  # a configuration's candidates for a tracked mode: elastic modes up to this times the band
-FLUTTER_RULES = ("thesis", "twin", "bags")
-U_RULES = ("thesis", "twin")  # the rules that are a U (frequency-only); "bags" is rig.aero.bag_flutter's family
+FLUTTER_RULES = ("thesis", "twin", "bags", "bag-set")
+U_RULES = ("thesis", "twin")  # the rules that are a U (frequency-only); "bags" is rig.aero.bag_flutter's family, "bag-set" rig.aero.bag_set's set
 SUSPENSION_SOURCE = "twin fit (suspension)"
 
 
@@ -205,7 +206,7 @@ def flutter_table(surveyed: dict[int, Surveyed], rule: str) -> list[tuple]:
     modes' measured U ("thesis"), and the suspension modes' twin fit besides ("twin")."""
     if rule not in U_RULES:
         raise UncertaintyParameterError(f"flutter margin U rule {rule!r}: expected one of {U_RULES} "
-                                        "(\"bags\" is a matrix family: rig.aero.bag_flutter)")
+                                        "(\"bags\" is a matrix family: rig.aero.bag_flutter; \"bag-set\" a set: rig.aero.bag_set)")
     return table_rows(surveyed) + (suspension_table(surveyed) if rule == "twin" else [])
 
 

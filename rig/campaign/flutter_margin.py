@@ -4,7 +4,9 @@
 The margin (``rig.aero.robust_flutter``) is computed on the nominal article (configuration 0, the
 thesis's nominal: no sandbags) with the uncertainty of ``[uncertainty] flutter_margin_U``: "bags"
 (``rig.aero.bag_flutter``: the two wings' bags' mass, damping and stiffness matrices on the nominal
-flutter modes, fitted by the thesis's rule; delta in [0, 1] per wing), or a frequency-only U
+flutter modes, fitted by the thesis's rule; delta in [0, 1] per wing), "bag-set" (``rig.aero.bag_set``:
+the set of loadings the draws come from, one bag per wing within the configurations' ranges, each
+member's own matrices on the nominal modes; its worst case searched, an upper bound), or a frequency-only U
 (``rig.analysis.mode_uncertainty.flutter_table``: "twin", the thesis's measured U on the six table
 modes and the same definition fitted on the twin's survey to the six suspension modes; or
 "thesis", the table modes only), written to flutter_uncertainty.csv, for two
@@ -25,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rig.aero import bag_flutter, robust_flutter as rf
+from rig.aero import bag_flutter, bag_set, robust_flutter as rf
 from rig.aero.rfa import p_sweep
 from rig.analysis.mode_uncertainty import FLUTTER_RULES, TABLE_HEADER
 from rig.tables import write_csv
@@ -39,7 +41,7 @@ DRAW_HEADER = ("draw", "left_mass_kg", "left_span_m", "left_chord_fraction", "ri
 ROBUST_HEADER = ("instability", "uncertainty", "structure", "bound", "nominal_speed_m_s", "nominal_frequency_hz", "robust_speed_m_s",
                  "robust_frequency_hz", "delta", "lowest_configuration", "lowest_configuration_speed_m_s",
                  "robust_below_lowest_pct", "at_or_below_every_configuration", "within_10pct_of_lowest",
-                 "fraction_draws_below_robust")
+                 "fraction_draws_below_robust", "worst_member")
 SUMMARY_HEADER = ("instability", "draws", "speed_m_s", "fraction_stable_at_speed", "no_instability_in_range",
                   *(f"p{q}_flutter_speed_m_s" for q in PERCENTILES), "nominal_speed_m_s", "robust_repeated_speed_m_s",
                   "robust_independent_speed_m_s")
@@ -55,7 +57,8 @@ class FlutterMonteCarloSpec:
     ``config_ids``: the real configurations checked; ``structures`` of the robust margin;
     ``parameters``/``configurations`` files (default the model's); ``speeds`` the scan grid (m/s,
     default the [aero] table's); ``uncertainty`` the margin's U rule (``mode_uncertainty.FLUTTER_RULES``,
-    default the parameter file's ``[uncertainty] flutter_margin_U``)."""
+    default the parameter file's ``[uncertainty] flutter_margin_U``); ``search_seed`` the ``bag-set``
+    search's random points (``rig.aero.bag_set.search``)."""
 
     out: Path
     samples: int
@@ -67,6 +70,7 @@ class FlutterMonteCarloSpec:
     configurations: Path | None = None
     speeds: np.ndarray | None = None
     uncertainty: str | None = None
+    search_seed: int = 0
 
 
 @dataclass
@@ -76,7 +80,7 @@ class FlutterMonteCarloResult:
     draws: list[tuple]  # DRAW_HEADER
     robust: dict  # {(instability, structure): RobustFlutter}
     robust_rows: list[list]  # ROBUST_HEADER
-    uncertainty: list[tuple]  # mode_uncertainty.TABLE_HEADER: the margin's U
+    uncertainty: list[tuple]  # mode_uncertainty.TABLE_HEADER: the margin's U (bag_set.SET_HEADER: its ranges)
     summary: list[list]  # SUMMARY_HEADER
     files: list[Path]
 
@@ -104,6 +108,18 @@ def _check(spec: FlutterMonteCarloSpec, speeds: np.ndarray) -> None:
     if bad or 0 not in spec.config_ids:
         raise FlutterMonteCarloError(f"configurations {spec.config_ids} / structures {spec.structures}: unknown {bad}, "
                                      "or configuration 0 (the margin's nominal) missing")
+
+
+def _set_margins(spec, setup, prm, basis, fit, nominal_modes) -> tuple[dict, list[tuple]]:
+    """({(instability, structure): RobustFlutter}, SET_HEADER rows) of the ``bag-set`` rule on
+    configuration 0's ``basis``/``fit``, the set over the configurations' ``sandbag_ranges``."""
+    from rig.model.configurations import sandbag_ranges
+
+    ranges = sandbag_ranges(setup.configs)
+    members = bag_set.Members(basis, nominal_modes, fit, setup.density, setup.speeds, prm)
+    robust = {(name, s): bag_set.worst_case(members, bag_set.BagSet(ranges, prm, s), band, seed=spec.search_seed)
+              for name, band in INSTABILITIES.items() for s in spec.structures}
+    return robust, bag_set.BagSet(ranges, prm).rows()
 
 
 def bag_delta(surveyed, config: int) -> float:
@@ -162,19 +178,24 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
         basis, _, fit = setup.aeroelastic(rig.build_article(prm, setup.configuration(cid)))
         if cid == 0:
             basis0, fit0 = basis, fit
-            if rule == "bags":
-                U = bag_flutter.bag_family(surveyed, basis, prm)
-                u_rows = bag_flutter.table_rows(U)
-            family = {name: rf.Problem(basis, fit, setup.density, speeds, U, band_hz=band) for name, band in INSTABILITIES.items()}
-            for name, band in INSTABILITIES.items():
-                for s in spec.structures:
-                    robust[(name, s)] = rf.robust_flutter_speed(basis, fit, setup.density, speeds, U, structure=s, band_hz=band)
-        delta = bag_delta(surveyed, cid) if rule == "bags" else fitted_delta(family["first"].basis, basis, U)
+            if rule == "bag-set":
+                robust, u_rows = _set_margins(spec, setup, prm, basis, fit, surveyed[0].modes)
+            else:
+                if rule == "bags":
+                    U = bag_flutter.bag_family(surveyed, basis, prm)
+                    u_rows = bag_flutter.table_rows(U)
+                family = {name: rf.Problem(basis, fit, setup.density, speeds, U, band_hz=band) for name, band in INSTABILITIES.items()}
+                for name, band in INSTABILITIES.items():
+                    for s in spec.structures:
+                        robust[(name, s)] = rf.robust_flutter_speed(basis, fit, setup.density, speeds, U, structure=s, band_hz=band)
+        delta = (bag_delta(surveyed, cid) if rule == "bags" else math.nan if rule == "bag-set"
+                 else fitted_delta(family["first"].basis, basis, U))
         own = bag_flutter.on_nominal_modes(basis0, surveyed[cid].modes, surveyed[0].modes) if cid in surveyed else None
         for name, (v, f, mode) in first_crossings(p_sweep(basis, fit, setup.density, speeds)).items():
             check = (rf.Problem(own, fit0, setup.density, speeds, {own.names[0]: 0.0}, band_hz=INSTABILITIES[name]).flutter_speed(0.0)[0]
                      if own is not None else math.nan)
-            cfg_rows.append((cid, name, v, f, mode, delta, family[name].flutter_speed(delta)[0], check))
+            fam = check if rule == "bag-set" else family[name].flutter_speed(delta)[0]  # a configuration is a member of the set
+            cfg_rows.append((cid, name, v, f, mode, delta, fam, check))
         say(f"configuration {cid}: " + ", ".join(f"{r[1]} {r[2]:.2f} m/s" for r in cfg_rows[-2:]))
 
     draw_rows = []
@@ -196,9 +217,10 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
             r = robust[(name, s)]
             lv = cfg_v.get(low, math.nan)
             delta = r.delta if isinstance(r.delta, float) else " ".join(f"{d:g}" for d in r.delta)
+            member = bag_set.describe(r.member) if r.member is not None else ""
             robust_rows.append([name, rule, s, r.bound, r.nominal_speed, r.nominal_frequency_hz, r.robust_speed, r.robust_frequency_hz, delta,
                                 low, lv, 100 * (lv - r.robust_speed) / lv, bool(all(r.robust_speed <= v for v in cfg_v.values())),
-                                bool(abs(r.robust_speed - lv) <= 0.1 * lv), _percentile_rank(found, r.robust_speed)])
+                                bool(abs(r.robust_speed - lv) <= 0.1 * lv), _percentile_rank(found, r.robust_speed), member])
         stable = [r[11] for r in draw_rows if r[7] == name]
         pcts = [float(np.percentile(found, q)) for q in PERCENTILES] if found.size else [""] * len(PERCENTILES)
         rob = [robust[(name, s)].robust_speed if (name, s) in robust else "" for s in rf.STRUCTURES]
@@ -207,6 +229,6 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
     out = Path(spec.out)
     files = [write_csv(out / name, header, _blank_nan(rows)) for name, header, rows in (
         ("flutter_configurations.csv", CONFIG_HEADER, cfg_rows), ("robust_flutter.csv", ROBUST_HEADER, robust_rows),
-        ("flutter_uncertainty.csv", TABLE_HEADER, u_rows),
+        ("flutter_uncertainty.csv", bag_set.SET_HEADER if rule == "bag-set" else TABLE_HEADER, u_rows),
         ("montecarlo_flutter.csv", DRAW_HEADER, draw_rows), ("montecarlo_flutter_summary.csv", SUMMARY_HEADER, summary))]
     return FlutterMonteCarloResult(spec, cfg_rows, draw_rows, robust, robust_rows, u_rows, summary, files)

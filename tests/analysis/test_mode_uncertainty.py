@@ -104,7 +104,7 @@ def test_suspension_fit_puts_each_configurations_pendulum_modes_where_the_survey
 
 
 def test_flutter_rule_is_read_from_the_parameter_file_and_thesis_keeps_the_table_modes_only(surveyed, tmp_path):
-    assert mu.flutter_rule() == "bags"  # the bag matrices' family (rig.aero.bag_flutter), not a U
+    assert mu.flutter_rule() == "bag-set"  # the set of sandbag loadings (rig.aero.bag_set), not a U
     thesis = mu.flutter_U(mu.flutter_table(surveyed, "thesis"))
     assert thesis == lft.measured_U(MODE_NAMES)
     twin = mu.flutter_U(mu.flutter_table(surveyed, "twin"))
@@ -117,6 +117,6 @@ def test_flutter_rule_is_read_from_the_parameter_file_and_thesis_keeps_the_table
     p.write_text('[uncertainty]\nflutter_margin_U = { value = "twin" }\n')
     with pytest.raises(mu.UncertaintyParameterError, match="status"):
         mu.flutter_rule(p)
-    for rule in ("both", "bags"):
+    for rule in ("both", "bags", "bag-set"):
         with pytest.raises(mu.UncertaintyParameterError, match=f"'{rule}'"):
             mu.flutter_table(surveyed, rule)

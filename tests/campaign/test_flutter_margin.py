@@ -32,7 +32,8 @@ def test_wind_tunnel_montecarlo_refuses_bad_input_before_any_work(tmp_path, caps
 def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, configs):
     from rig.model.configurations import random_configurations
 
-    spec = fm.FlutterMonteCarloSpec(out=tmp_path, samples=2, speed=30.5, draw_seed=7, config_ids=(0, 3), structures=("repeated",))
+    spec = fm.FlutterMonteCarloSpec(out=tmp_path, samples=2, speed=30.5, draw_seed=7, config_ids=(0, 3), structures=("repeated",),
+                                    uncertainty="bags")
     res = fm.run_flutter_montecarlo(spec)
     rows = read(tmp_path / "montecarlo_flutter.csv")
     assert tuple(rows[0]) == fm.DRAW_HEADER and len(rows) == 2 * len(fm.INSTABILITIES)
@@ -54,18 +55,41 @@ def test_flutter_montecarlo_writes_the_draws_and_the_margin(tmp_path, prm, confi
         low = min(cfg[("0", name)], cfg[("3", name)])
         assert r["at_or_below_every_configuration"] == str(float(r["robust_speed_m_s"]) <= low)
     assert res.robust[("wing", "repeated")].delta == 1.0  # every measured U is negative: the heavy side
-    # The margin's U is the parameter file's rule, written beside it.
+    # The margin's U is the rule asked for, written beside it.
     from rig.analysis import mode_uncertainty as mu
 
     used = {r["mode"]: float(r["U"]) for r in read(tmp_path / "flutter_uncertainty.csv")}
     assert used == pytest.approx(mu.flutter_U(res.uncertainty), rel=1e-4) and "suspension_z" in used
-    assert all(r["uncertainty"] == mu.flutter_rule() == "bags" for r in robust.values())
+    assert all(r["uncertainty"] == "bags" and r["worst_member"] == "" for r in robust.values())
     assert res.robust[("first", "repeated")].modes == ("left_bags", "right_bags")  # the bag family's channels
     # Each configuration beside its own matrices on the nominal's modes (the family's representation of it).
     rows = {(r["config"], r["instability"]): r for r in read(tmp_path / "flutter_configurations.csv")}
     assert float(rows[("3", "first")]["fitted_delta"]) == 1.0  # the largest moment: delta = tau / tau_max
     for r in rows.values():
         assert float(r["nominal_modes_flutter_speed_m_s"]) == pytest.approx(float(r["flutter_speed_m_s"]), rel=0.005)
+
+
+def test_the_default_margin_is_the_bag_sets_worst_member_with_its_ranges(tmp_path, configs):
+    """The parameter file's rule, ``bag-set``: flutter_uncertainty.csv holds the set's ranges (the
+    sampler's), the margin names its worst member (the repeated set: one bag on both wings), and a
+    configuration's set member is its own matrices on the nominal modes (no fitted delta)."""
+    from rig.analysis import mode_uncertainty as mu
+    from rig.model.configurations import sandbag_ranges
+
+    spec = fm.FlutterMonteCarloSpec(out=tmp_path, samples=1, speed=30.0, config_ids=(0, 3), structures=("repeated",))
+    res = fm.run_flutter_montecarlo(spec)
+    ranges = {r["quantity"]: (float(r["min"]), float(r["max"])) for r in read(tmp_path / "flutter_uncertainty.csv")}
+    assert ranges == sandbag_ranges(configs)
+    robust = {r["instability"]: r for r in read(tmp_path / "robust_flutter.csv")}
+    cfg = {(r["config"], r["instability"]): r for r in read(tmp_path / "flutter_configurations.csv")}
+    for name, r in robust.items():
+        assert r["uncertainty"] == mu.flutter_rule() == "bag-set" and r["bound"] == "upper"
+        left, right = r["worst_member"].split("; ")
+        assert left.startswith("left ") and left[5:] == right[6:]  # the same bag on both wings
+        assert float(r["robust_speed_m_s"]) < float(r["nominal_speed_m_s"])
+        assert res.robust[(name, "repeated")].member is not None
+        assert cfg[("3", name)]["fitted_delta"] == ""
+        assert cfg[("3", name)]["family_flutter_speed_m_s"] == cfg[("3", name)]["nominal_modes_flutter_speed_m_s"]
 
 
 def test_suspension_U_brings_the_pendulum_margin_to_configuration_3_and_leaves_the_wing_flutter(tmp_path):
@@ -90,22 +114,49 @@ def test_unknown_uncertainty_rule_is_refused_before_any_work(tmp_path):
     assert not (tmp_path / "x").exists()
 
 
-@pytest.fixture(scope="module")
-def seven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("seven")
-    fm.run_flutter_montecarlo(fm.FlutterMonteCarloSpec(out=out, samples=5, speed=30.0))
+def _seven(out, rule=None):
+    fm.run_flutter_montecarlo(fm.FlutterMonteCarloSpec(out=out, samples=5, speed=30.0, uncertainty=rule))
     return {(r["instability"], r["structure"]): r for r in read(out / "robust_flutter.csv")}
 
 
+@pytest.fixture(scope="module")
+def seven(tmp_path_factory):
+    return _seven(tmp_path_factory.mktemp("seven"))  # the default rule, bag-set
+
+
+@pytest.fixture(scope="module")
+def seven_bags(tmp_path_factory):
+    return _seven(tmp_path_factory.mktemp("seven_bags"), "bags")
+
+
 @pytest.mark.slow
-def test_robust_margin_is_within_10_percent_of_the_lowest_configuration(seven):
-    for r in seven.values():
+@pytest.mark.parametrize("key", [("first", "repeated"), ("first", "independent"), ("wing", "repeated"), ("wing", "independent")])
+def test_the_bag_sets_worst_case_is_at_or_below_every_configuration_and_every_draw(seven, key):
+    assert seven[key]["uncertainty"] == "bag-set" and seven[key]["at_or_below_every_configuration"] == "True"
+    if key[1] == "independent":  # the draws are members of the independent set: none may lie below its worst case
+        assert float(seven[key]["fraction_draws_below_robust"]) == 0.0
+
+
+@pytest.mark.slow
+def test_the_bag_sets_pendulum_margin_is_within_10_percent_of_the_lowest_configuration(seven):
+    for s in ("repeated", "independent"):
+        assert seven[("first", s)]["within_10pct_of_lowest"] == "True"
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="README, the article in air: the set holds the heaviest bag at the aft-most chord on both "
+                   "wings at once, a loading no configuration comes near; its wing flutter lies more than 10 % below "
+                   "configuration 3's")
+@pytest.mark.parametrize("structure", ["repeated", "independent"])
+def test_the_bag_sets_wing_margin_is_within_10_percent_of_the_lowest_configuration(seven, structure):
+    assert seven[("wing", structure)]["within_10pct_of_lowest"] == "True"
+
+
+@pytest.mark.slow
+def test_the_bags_family_is_within_10_percent_and_its_independent_wing_margin_bounds_every_configuration(seven_bags):
+    for r in seven_bags.values():
         assert r["within_10pct_of_lowest"] == "True", r
-
-
-@pytest.mark.slow
-def test_independent_deltas_bound_the_wing_flutter_of_every_configuration(seven):
-    assert seven[("wing", "independent")]["at_or_below_every_configuration"] == "True"
+    assert seven_bags[("wing", "independent")]["at_or_below_every_configuration"] == "True"
 
 
 @pytest.mark.slow
@@ -113,5 +164,5 @@ def test_independent_deltas_bound_the_wing_flutter_of_every_configuration(seven)
                    "bags' chord positions, so its repeated delta cannot reach configuration 3's trailing-edge bag (wing); "
                    "configuration 3's pendulum flutter lies 0.4 % below the family's at delta = 1, the fit's residual (first)")
 @pytest.mark.parametrize("key", [("wing", "repeated"), ("first", "repeated"), ("first", "independent")])
-def test_robust_margin_at_or_below_every_configuration(seven, key):
-    assert seven[key]["at_or_below_every_configuration"] == "True"
+def test_the_bags_family_at_or_below_every_configuration(seven_bags, key):
+    assert seven_bags[key]["at_or_below_every_configuration"] == "True"
