@@ -4,8 +4,10 @@
 
 Per instability (pendulum: every pole; wing: poles above 2 Hz) and structure: the default search's
 worst case (``rig.aero.bag_set.search``, seed 0) beside a denser one (64 random points, 4 starts, a
-step down to 1/128 of the box) and another seed, and, for the repeated set, brute force on a
-6 x 6 x 6 grid; the members built and the wall time of each.
+step down to 1/512 of the box) and another seed, and, for the repeated set, brute force on a
+6 x 6 x 6 grid; the members built and the wall time of each. Last, the representation at the two
+worst members: each one's own p-method flutter beside its matrices on the nominal modes; and the
+wing flutter of the wing's worst loading as its span crosses the joint between segments 6 and 7.
 """
 
 import time
@@ -14,6 +16,8 @@ import numpy as np
 
 import rig
 from rig.aero import bag_set as bs, ironbird, robust_flutter as rf
+from rig.aero.rfa import p_sweep
+from rig.campaign.flutter_margin import first_crossings
 from rig.model import configurations as cf, params as pm
 
 prm = pm.load()
@@ -23,7 +27,7 @@ setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds)
 a0 = rig.build_article(prm, setup.configuration(0))
 basis, _, fit = setup.aeroelastic(a0)
 ranges = cf.sandbag_ranges(setup.configs)
-searches = {"default": {}, "seed 1": {"seed": 1}, "dense": {"n_random": 64, "starts": 4, "min_step": 1 / 128, "max_calls": 400}}
+searches = {"default": {}, "seed 1": {"seed": 1}, "dense": {"n_random": 64, "starts": 4, "min_step": 1 / 512, "max_calls": 400}}
 for name, band in (("pendulum", None), ("wing", rf.WING_BAND_HZ)):
     for structure in ("repeated", "independent"):
         s = bs.BagSet(ranges, prm, structure)
@@ -39,3 +43,23 @@ for name, band in (("pendulum", None), ("wing", rf.WING_BAND_HZ)):
             v, u = min((members.flutter(s.configuration(u), band)[0], tuple(u)) for u in grid)
             print(f"{name:8s} {structure:11s} grid 6^3 {v:7.3f} m/s  {bs.describe(s.configuration(np.array(u)))}  ({time.time() - t:.0f} s)",
                   flush=True)
+
+# The representation at the worst members (outside the configurations the residual was measured on):
+# each member's own p-method flutter (its own modes and Roger fit, as ``ironbird flutter``) beside its
+# matrices on the nominal modes.
+
+members = bs.Members(basis, rig.normal_modes(a0.model, a0.qpos_eq), fit, setup.density, speeds, prm)
+for name, band, key in (("pendulum", None, "first"), ("wing", rf.WING_BAND_HZ, "wing")):
+    r = bs.worst_case(members, bs.BagSet(ranges, prm, "independent"), band)
+    b, _, own_fit = setup.aeroelastic(rig.build_article(prm, r.member))
+    v, f, mode = first_crossings(p_sweep(b, own_fit, setup.density, speeds))[key]
+    print(f"{name:8s} worst member's own p-method {v:7.3f} m/s {f:.3f} Hz ({mode}); on the nominal modes {r.robust_speed:7.3f} m/s "
+          f"({100 * (r.robust_speed / v - 1):+.3f} %)", flush=True)
+
+ell = prm["wing"]["semi_span"] / prm["wing"]["segments"]
+worst = bs.worst_case(members, bs.BagSet(ranges, prm, "independent"), rf.WING_BAND_HZ).member
+bag = worst.sandbags[0]
+for span in np.round(6 * ell + np.array([-0.01, -0.005, -0.001, 0.001, 0.005, 0.01]), 4):
+    c = cf.Configuration(-1, "scan", tuple(cf.Sandbag(w, float(span), bag.chord_fraction, bag.mass) for w in cf.WINGS))
+    print(f"wing flutter, {bag.mass:g} kg at chord {bag.chord_fraction:g} on both wings, span {span:.4f} m "
+          f"(joint at {6 * ell:.4f} m): {members.flutter(c, rf.WING_BAND_HZ)[0]:.3f} m/s", flush=True)

@@ -20,7 +20,11 @@ The search (``search``), deterministic for a given ``seed``: every vertex of the
 and ``n_random`` seeded uniform points; then a compass search (each coordinate +-step in a fixed
 order, the first improvement taken, the step halved when none, down to ``min_step``) from each of
 the ``starts`` best distinct members. The worst case found is a member of the set, so its flutter
-speed is an **upper bound on the set's true worst-case speed** (the true one may lie lower).
+speed is an **upper bound on the set's true worst-case speed** (the true one may lie lower). The
+speed need not be smooth over the set: the twin attaches a bag rigidly to the one wing segment
+under its centre (``rig.model.article``), so it jumps where the centre crosses a segment's joint,
+and a worst case can sit at such an edge; the final step (1/128 of a range: about 2 mm of span)
+says how near the search comes to it.
 """
 
 from __future__ import annotations
@@ -193,7 +197,7 @@ def compass(f: Callable[[np.ndarray], float], x: np.ndarray, v: float, step: flo
 
 
 def search(f: Callable[[np.ndarray], float], dim: int, ident: Callable[[np.ndarray], object] = tuple, *, seed: int = 0,
-           n_random: int = 16, starts: int = 2, step: float = 0.25, min_step: float = 1 / 32, tol: float = 1e-3,
+           n_random: int = 16, starts: int = 2, step: float = 0.25, min_step: float = 1 / 128, tol: float = 1e-3,
            max_calls: int = 150) -> tuple[np.ndarray, float, list]:
     """The smallest ``f`` found on [0, 1]^dim (see the module text): vertices, centre and ``n_random``
     uniform points (``seed``), then ``compass`` from the ``starts`` best points whose ``ident``
