@@ -63,3 +63,7 @@ for span in np.round(6 * ell + np.array([-0.01, -0.005, -0.001, 0.001, 0.005, 0.
     c = cf.Configuration(-1, "scan", tuple(cf.Sandbag(w, float(span), bag.chord_fraction, bag.mass) for w in cf.WINGS))
     print(f"wing flutter, {bag.mass:g} kg at chord {bag.chord_fraction:g} on both wings, span {span:.4f} m "
           f"(joint at {6 * ell:.4f} m): {members.flutter(c, rf.WING_BAND_HZ)[0]:.3f} m/s", flush=True)
+for j in [k * ell for k in range(1, int(prm["wing"]["segments"])) if ranges["span"][0] < k * ell < ranges["span"][1]]:
+    v = [members.flutter(cf.Configuration(-1, "scan", tuple(cf.Sandbag(w, round(j + d, 4), bag.chord_fraction, bag.mass) for w in cf.WINGS)),
+                         rf.WING_BAND_HZ)[0] for d in (-0.001, 0.001)]
+    print(f"the same loading 1 mm either side of the joint at {j:.4f} m: {v[0]:.3f} -> {v[1]:.3f} m/s", flush=True)
