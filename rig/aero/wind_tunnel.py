@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from rig.tables import write_csv
-from rig.aero import emulation, ironbird, pk, rfa as rfas, suppression, tunnel
+from rig.aero import burst_level, emulation, ironbird, pk, rfa as rfas, suppression, tunnel
 from rig.aero.law_on import AT_FLOOR, closed_loop_root, envelope_growth, estimate_counts, law_force_lookup
 from rig.aero.partner import identify_partner, partner_block, window_roots
 
@@ -375,6 +375,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
     out = Path(out)
     results, files = [], []
+    burst_em = None
     for U, law in zip(speeds, laws):
         p_pre = root_at(tm, density, U, p_rfa, watched.mode)
         p_part = None if partner is None else root_at(tm, density, U, p_rfa, partner)
@@ -388,15 +389,25 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         n = int(round((t0 + burst_s + decay_s) * 500))
         volts = np.zeros((n, 2))
         if block is not None:
-            pb = signals.sine_dwell(block[0], BURST_V, frequency_hz=abs(p_part.imag) / (2 * np.pi))
+            pb = signals.sine_dwell(block[0], 1.0, frequency_hz=abs(p_part.imag) / (2 * np.pi))
             if antisymmetric(partner_name):
                 pb[:, 1] *= -1
             volts[:len(pb)] = pb
-        b = signals.sine_dwell(burst_s, BURST_V, frequency_hz=f_burst)
+        b = signals.sine_dwell(burst_s, 1.0, frequency_hz=f_burst)
         if antisymmetric(watched.name):
             b[:, 1] *= -1
         i0 = int(round(t0 * 500))
-        volts[i0:i0 + len(b)] = b
+        watched_unit = np.zeros((n, 2))
+        watched_unit[i0:i0 + len(b)] = b
+        # The margin's runs in the truth excite as far above the bearing friction as the rig allows
+        # (rig.aero.burst_level); the dry tunnel's stingers also carry the emulated air load, which
+        # that rule does not budget for, so its runs keep BURST_V, as do all others.
+        levels = None
+        if block is not None and mode == "truth":
+            burst_em = burst_em if burst_em is not None else (em if em is not None else emulation.build(tm, article))
+            levels = _margin_burst_levels(burst_em, U, density, volts, watched_unit, article)
+        v_part, v_watch = (BURST_V, BURST_V) if levels is None else levels[:2]
+        volts = v_part * volts + v_watch * watched_unit
         others = [] if block is None else window_roots(np.linalg.eigvals(tm.rfa.state_matrix(tm.basis, density, U)), 500.0,
                                                        p_part, p_pre)
         ctrl = law
@@ -411,12 +422,14 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             emu, rig_ = emulated_rig(em, article, float(U), density, volts, interlock=limits, match=match, force_lookup=lookup)
             ctrl = emu if ctrl is None else suppression.Superposed(emu, ctrl)
         name = f"cfg{config}_{mode}_{ctrl_name}_" + f"{U:.4g}".replace(".", "p") + "ms"
-        meta = {"excitation": "sine-burst", "amplitude_v": BURST_V, "burst_frequency_hz": f_burst, "burst_s": burst_s,
+        meta = {"excitation": "sine-burst", "amplitude_v": v_watch, "burst_frequency_hz": f_burst, "burst_s": burst_s,
                 "duration_s": n / 500, "airspeed_m_s": float(U), "airspeed_unit": "m/s", "density_kg_m3": density, "mach": mach,
                 "wind_tunnel_mode": mode, "run_name": name, **({"aero_load_hold": hold} if mode == "truth" else {}),
                 "encoder_noise_floor_m": None if floor is None else [float(x) for x in floor],
                 "watched_root_1_s": [float(p_watch.real), float(p_watch.imag)], "watched_burst_start_s": t0,
                 **({} if p_part is None else {"partner_root_1_s": [float(p_part.real), float(p_part.imag)]}),
+                **({} if levels is None else {"partner_amplitude_v": v_part, "predicted_peak_armature_excursion_m": levels[2],
+                                              "predicted_peak_acceleration_g": levels[3]}),
                 **({} if block is None else {"partner_burst_s": block[0], "partner_window_s": [block[0], block[2]],
                                              "partner_window_roots_1_s": [[float(p.real), float(p.imag)] for p in others]})}
         run = rig_.run(volts, ctrl, n / 500, seed=seed, metadata=meta)
@@ -459,6 +472,19 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     frows = [(config, mode, ctrl_name, _fmt(v), method) for method, v in flutter.items()]
     files.append(write_csv(out / "flutter_test.csv", FLUTTER_TEST_HEADER, frows))
     return WindTunnelTest(config, ctrl_name, watched, predicted, results, flutter, files, tm)
+
+
+def _margin_burst_levels(em: emulation.EmulationModel, speed: float, density: float, partner_unit: np.ndarray,
+                         watched_unit: np.ndarray, article) -> tuple[float, float, float, float]:
+    """The margin run's burst amplitudes (``rig.aero.burst_level``): the partner's burst (unit
+    drive ``partner_unit``, (n, 2) V) at the largest level the rule allows alone, then the watched
+    root's (``watched_unit``) at the largest the whole run then allows. Returns (partner V,
+    watched V, predicted peak armature excursion m, predicted peak acceleration g)."""
+    pred = burst_level.Predictor(em, float(speed), density)
+    half = article.params["stinger"]["stroke"] / 2
+    v_part = burst_level.largest_amplitude(pred, np.zeros_like(partner_unit), partner_unit, half)[0]
+    v_watch, z, a = burst_level.largest_amplitude(pred, v_part * partner_unit, watched_unit, half)
+    return v_part, v_watch, z, a
 
 
 def _nominal_model(setup: ironbird.FlutterSetup) -> emulation.EmulationModel:
