@@ -110,6 +110,6 @@ def largest_amplitude(predictor: Predictor, fixed: np.ndarray, unit: np.ndarray,
             mid = (steps_lo + steps_hi) // 2
             steps_lo, steps_hi = (mid, steps_hi) if ok(lo + mid * VOLT_STEP) else (steps_lo, mid)
         hi = lo + steps_lo * VOLT_STEP
-    hi = math.floor(round(hi / VOLT_STEP, 6)) * VOLT_STEP
+    hi = round(math.floor(round(hi / VOLT_STEP, 6)) * VOLT_STEP, 6)
     z, a = predictor.peaks(fixed + hi * unit)
     return float(hi), z, a

@@ -331,8 +331,9 @@ def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="unmet (README, The article in air): configuration 0's margin on the identified roots "
-                   "has no zero; the armatures' bearing friction lifts the watched root's damping ratio at 0.6-0.7 V_f by "
-                   "0.004-0.005 and moves the partner's, where without it the identification recovers the twin's roots")
+                   "is 3.2 % above the p-method's at the margin's burst levels (no zero at 1 V); the armatures' bearing "
+                   "friction lifts the watched root's damping ratio and moves the partner's, where without it the "
+                   "identification recovers the twin's roots")
 def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent(tunnel_config0):
     """Issue 16's target: the Zimmerman-Weissenburger margin on the identified roots from <= 0.9
     V_f predicts the p-method's flutter speed within 3 % (configuration 0), and the tunnel's own
