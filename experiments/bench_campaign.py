@@ -1,7 +1,7 @@
 """Benchmark: the campaign on one worker against several, side by side, and Monte Carlo throughput.
 
     ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers 1,N,...]
-                            [--samples N] [--simulate 4,8,16] [--simulate-from DIR]
+                            [--samples N] [--simulate 4,8,16] [--simulate-from DIR] [--parameters FILE]
 
 Runs the same campaign (the configurations given, all three signals, open loop and the
 controllers) into fresh temporary folders with each ``--workers`` count (1: in this process;
@@ -44,6 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="worker counts to run, e.g. 1,2 (default 1 and the cores; one number N means 1,N)")
     p.add_argument("--samples", type=int, default=4, help="Monte Carlo draws (default 4; 0 skips it)")
     p.add_argument("--simulate", type=worker_counts, default=[], help="cluster sizes to simulate from the measured costs, e.g. 4,8,16")
+    p.add_argument("--parameters", type=Path, default=None,
+                   help="parameter file (default the model's; e.g. one with [simulation] mass_scaling = 1 at a 0.5 ms step)")
     p.add_argument("--simulate-from", type=Path, default=None,
                    help="simulate --simulate's sizes from a campaign folder's stored runs (its designs timed again here) instead of running")
     return p
@@ -78,7 +80,10 @@ def main(argv: list[str] | None = None) -> int:
         _simulated_table([(w, simulate(run_s, design, w, startup_s=1.5, store_s=0.05)) for w in args.simulate or [1, 2]], one,
                          "simulated 1 worker")
         return 0
-    loops = LoopRequest(args.controllers)
+    if args.parameters is not None and not args.parameters.is_file():
+        print(f"ironbird bench-campaign: --parameters {args.parameters}: no such file", file=sys.stderr)
+        return 2
+    loops = LoopRequest(args.controllers, parameters=args.parameters)
     counts = args.workers if 1 in args.workers else [1] + args.workers  # the speed-up's reference
     with tempfile.TemporaryDirectory(prefix="ironbird-bench-") as tmp:
         tmp = Path(tmp)

@@ -322,6 +322,8 @@ def test_a_campaign_folder_simulates_larger_clusters(serial, tmp_path, capsys):
     assert "SIMULATED, not measured" in out and "2 stored runs" in out and "| 2 |" in out and "LQGF" in out
     assert cli.main(["bench-campaign", "--simulate-from", str(tmp_path)]) == 2
     assert "no readable campaign.json" in capsys.readouterr().err
+    assert cli.main(["bench-campaign", "--parameters", str(tmp_path / "none.toml"), "--samples", "0"]) == 2
+    assert "--parameters" in capsys.readouterr().err
 
 
 def test_a_folder_of_another_specification_is_refused(serial, capsys):
