@@ -132,7 +132,7 @@ class Series:
                 return None
             x = _secant_zero(known[-2], top) if len(known) >= 2 else None
             x = MAX_STEP * vt if x is None else float(np.clip(OVERSHOOT * x, MIN_STEP * vt, MAX_STEP * vt))
-            return min(x, self.v_max)
+            return self._short_of_unknown(vt, min(x, self.v_max))
         if _side(known[0]) > 0:  # the lowest speed run is unstable: bracket from below
             low = known[0]
             vl = speed_of(low)
@@ -140,8 +140,27 @@ class Series:
                 return None
             x = _secant_zero(low, known[1]) if len(known) >= 2 and _side(known[1]) > 0 else None
             x = vl / MAX_STEP if x is None else float(np.clip(x / OVERSHOOT, vl / MAX_STEP, vl / MIN_STEP))
-            return max(x, self.v_min)
+            return self._short_of_unknown(vl, max(x, self.v_min))
         return None  # stable above an unstable speed and no decaying -> unstable step: nothing to narrow
+
+    def unknown(self) -> list[dict]:
+        """The points run whose side could not be told (not identified), by speed."""
+        return sorted((p for p in self.points if _side(p) == 0), key=speed_of)
+
+    def _short_of_unknown(self, anchor: float, x: float) -> float | None:
+        """An extension from ``anchor`` to ``x`` (m/s), stopped short of a speed already run and not
+        identified on the way: running it again gives the same record (the runs are seeded), so the
+        step goes to the geometric middle between the anchor and the nearest such speed, while
+        that gap is wider than a final bracket; None when it is not."""
+        lo, hi = min(anchor, x), max(anchor, x)
+        lo, hi = round(lo, SPEED_DECIMALS), round(hi, SPEED_DECIMALS)  # speeds are run rounded
+        between = [speed_of(p) for p in self.unknown() if lo < speed_of(p) <= hi]
+        if not between:
+            return x
+        vu = min(between, key=lambda v: abs(math.log(v / anchor)))
+        if max(vu, anchor) / min(vu, anchor) <= TIGHT:
+            return None
+        return math.sqrt(anchor * vu)
 
     def bracket(self) -> tuple[float, float] | None:
         """(the highest decaying speed, the next speed above it, m/s) when the search bracketed one."""
@@ -172,6 +191,9 @@ class Series:
             why = "the search's maximum" if vt >= self.v_max * (1 - 1e-9) else f"{len(self.points)} runs"
             if self.design_limit is not None:
                 why = f"no {self.controller} design at {self.design_limit:.4g} m/s"
+            above = [p for p in self.unknown() if speed_of(p) > vt]
+            if above:
+                why += f"; {speed_of(above[0]):.4g} m/s {above[0]['status']}"
             return (*head, vt, "", f"lower bound (stable up to {vt:.4g} m/s, {why})")
         if known and all(_side(p) > 0 for p in known):
             vl = speed_of(known[0])

@@ -89,6 +89,28 @@ def test_a_decay_to_the_laws_floor_is_below_flutter_with_no_rate_to_interpolate(
     assert s.result()[3] == 35.0 and s.result()[5].startswith("bracket top")  # no rate at 30.9 to interpolate on
 
 
+def test_an_unidentified_speed_is_not_run_again_the_search_steps_short_of_it():
+    from rig.aero.law_on import AT_FLOOR
+
+    law = fc.Series(0, "emulated", "FS-LQG", 31.13, None, True)
+    law.points = [point(32.689, "decaying", -0.31), point(37.359, "decaying", -0.9), point(42.963, AT_FLOOR, math.nan)]
+    (v,) = law.next_speeds()  # the 15 % step from 37.359 is 42.963 again: the middle instead
+    assert v == pytest.approx(round(math.sqrt(37.359 * 42.963), 3)) and 37.359 < v < 42.963
+    law.points.append(point(v, "decaying", -0.5))
+    assert law.next_speeds() == []  # the fourth run
+    assert law.result()[3] == v and law.result()[5] == (f"lower bound (stable up to {v:.4g} m/s, 4 runs; "
+                                                        f"42.96 m/s {AT_FLOOR})")
+    law.max_runs = 6  # with more runs: halfway again (42.963 / v > 1.07), then too close to step
+    (w,) = law.next_speeds()
+    assert w == pytest.approx(round(math.sqrt(v * 42.963), 3))
+    law.points.append(point(w, "decaying", -0.3))
+    assert law.next_speeds() == []
+    low = series()  # unstable at the lowest speed, an unidentified one below it
+    low.points = [point(30.0, "growing", 0.02), point(30.9, "growing", 0.03), point(27.8, AT_FLOOR, math.nan)]
+    (v,) = low.next_speeds()
+    assert v == pytest.approx(round(math.sqrt(30.0 * 27.8), 3))
+
+
 def test_no_instability_up_to_the_maximum_is_a_lower_bound():
     s = series(prediction=None, predicted_stable=True)
     s.points = [point(36.0, "decaying", -0.05), point(60.0, "decaying", -0.01)]
