@@ -73,6 +73,9 @@ LAW_DESIGN = {"FS-Hinf": "designed at the sandbag family's worst member"}
 # How the dry tunnel's commands reach the stingers (rig.aero.law_on.law_force_lookup, the loop's
 # DeadzoneInverse.superposed): in the emulated points' keys, for the same reason.
 EMULATION_DRIVE = "deadzone inverse, gust commands superposed on the burst's drive"
+# The interlock's growing-response rule (rig.experiment.interlock.GrowingResponse): in every
+# point's key, so a folder run before the record's end was judged re-runs its points.
+INTERLOCK_GROWTH = "estimates every period from the first window, and at the record's last sample"
 
 
 class FlutterCampaignError(ValueError):
@@ -335,7 +338,7 @@ def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: 
           **({} if series.controller == OPEN_LOOP else {"law_verdict": LAW_VERDICT}),
           **({"law_design": LAW_DESIGN[series.controller]} if series.controller in LAW_DESIGN else {}),
           **({"emulation_drive": EMULATION_DRIVE} if series.mode == "emulated" else {}),
-          "parameters_digest": inputs.parameters_digest,
+          "interlock_growth": INTERLOCK_GROWTH, "parameters_digest": inputs.parameters_digest,
           "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION}
     name = f"cfg{series.config}_{series.mode}_{series.controller}_{speed:.4g}".replace(".", "p")
     return pt, f"{name}_{runs.digest(pt)[:16]}"

@@ -43,8 +43,10 @@ class Interlock:
         if int(self.stroke_hits) != self.stroke_hits or self.stroke_hits < 1:
             raise RigInputError(f"interlock: stroke_hits {self.stroke_hits!r} must be a positive integer")
 
-    def monitor(self, rate_hz: float, half_stroke_m: float) -> "InterlockMonitor":
-        return InterlockMonitor(self, rate_hz, half_stroke_m)
+    def monitor(self, rate_hz: float, half_stroke_m: float, samples: int | None = None) -> "InterlockMonitor":
+        """The rules' running state for one run of ``samples`` experiment samples (None: not known,
+        so the growing-response rule has no closing estimate)."""
+        return InterlockMonitor(self, rate_hz, half_stroke_m, samples)
 
 
 @dataclass(frozen=True)
@@ -53,7 +55,8 @@ class GrowingResponse:
     root's growth rate from the free decay so far, stopping the run when it is positive.
 
     From ``start_s`` (experiment time, s: the free decay's start, after the excitation) the four
-    encoders are kept; once ``first_s`` of them are in, and every ``every_s`` after, ``estimate``
+    encoders are kept; once ``first_s`` of them are in, every ``every_s`` after, and at the
+    record's last sample (so the stretch after the last regular estimate is judged too), ``estimate``
     (the encoders (n, 4) m from ``start_s`` on -> the growth rate Re p, 1/s, of the watched root,
     or None when it cannot tell) is asked. The run stops when ``confirm`` estimates in a row are
     positive: zero damping is the flutter boundary itself, and an identification separates the
@@ -87,8 +90,9 @@ class GrowingResponse:
 class _GrowthWatch:
     """``GrowingResponse``'s record since its start and its estimates so far."""
 
-    def __init__(self, limit: GrowingResponse, rate_hz: float):
+    def __init__(self, limit: GrowingResponse, rate_hz: float, samples: int | None = None):
         self.limit, self.rate_hz = limit, rate_hz
+        self.last = None if samples is None else int(samples) - 1  # the record's last sample: a closing estimate
         self.start = int(round(limit.start_s * rate_hz))
         self.first = max(2, int(round(limit.first_s * rate_hz)))
         self.every = max(1, int(round(limit.every_s * rate_hz)))
@@ -104,7 +108,7 @@ class _GrowthWatch:
             self.buf = np.concatenate([self.buf, np.zeros_like(self.buf)])
         self.buf[self.n] = encoder_m
         self.n += 1
-        if self.n < self.first or (self.n - self.first) % self.every:
+        if self.n < self.first or ((self.n - self.first) % self.every and k != self.last):
             return
         g = self.limit.estimate(self.buf[:self.n])
         g = None if g is None or not math.isfinite(g) else float(g)
@@ -125,7 +129,7 @@ class InterlockMonitor:
     """The interlock's running state over one run: the saturation window's counts and the end
     stops' arrivals (``hits``, per stinger)."""
 
-    def __init__(self, limits: Interlock, rate_hz: float, half_stroke_m: float):
+    def __init__(self, limits: Interlock, rate_hz: float, half_stroke_m: float, samples: int | None = None):
         self.rate_hz, self.half_stroke, self.stroke_hits = rate_hz, half_stroke_m, limits.stroke_hits
         self.sat_limit = max(1, int(round(limits.saturation_s * rate_hz)))
         self.sat_window = max(self.sat_limit, int(round(limits.saturation_window_s * rate_hz)))
@@ -134,7 +138,7 @@ class InterlockMonitor:
         self.over = np.zeros(4, dtype=bool)
         self.over_active = self.sat_active = False
         self.hits = np.zeros(4, dtype=int)
-        self.growth = None if limits.growth is None else _GrowthWatch(limits.growth, rate_hz)
+        self.growth = None if limits.growth is None else _GrowthWatch(limits.growth, rate_hz, samples)
 
     def check(self, k: int, saturated: np.ndarray | None, encoder_m: np.ndarray) -> None:
         """Sample k: ``saturated`` (4,) flags (None: none saturates, the common case, kept cheap)

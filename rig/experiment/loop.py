@@ -226,7 +226,7 @@ class Rig:
         if controller is not None:
             controller.reset()
         rec = RunRecorder(n, self.n_tare, self.rate_hz, self.model.nq)
-        monitor = self.interlock.monitor(self.rate_hz, self.half_stroke)
+        monitor = self.interlock.monitor(self.rate_hz, self.half_stroke, n)
         clip = daq.OutputStage()
         data = self.article_data()
         if hook is not None:

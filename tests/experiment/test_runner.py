@@ -630,6 +630,18 @@ def test_growing_response_rule_stops_on_confirmed_positive_estimates():
         for j in range(len(enc)):
             streamed.check(j, None, enc[j])
     assert j == k and growth_metadata(experiment.Interlock(), streamed) == {}
+    # The record's last sample is judged too: a growth that shows after the last regular estimate
+    # (here the record ends 0.2 s after it) is caught there, on the whole record, when the run's
+    # length is known; with it unknown, the stretch is not judged.
+    rates = [-0.1, 0.2, 0.3]
+    seen.clear()
+    est = lambda y: (seen.append(len(y)), rates[len(seen) - 1])[1]
+    closing = experiment.Interlock(growth=experiment.GrowingResponse(start_s=1.0, every_s=0.5, first_s=2.0, estimate=est))
+    n = 500 + 1000 + 250 + 100  # regular estimates at 1000 and 1250 samples of the decay, then 100 more
+    k, why = closing.monitor(rate, 1e9, samples=n).first_trip(np.zeros((n, 4), bool), enc[:n])
+    assert k == n - 1 and seen == [1000, 1250, 1350] and "+0.3000 at 3.70 s" in why
+    seen.clear()
+    assert closing.monitor(rate, 1e9).first_trip(np.zeros((n, 4), bool), enc[:n]) is None and seen == [1000, 1250]
     for bad in (dict(start_s=-1.0), dict(every_s=0.0), dict(first_s=math.nan), dict(estimate=3), dict(confirm=0)):
         args = dict(start_s=1.0, every_s=0.5, first_s=2.0, estimate=estimate) | bad
         with pytest.raises(experiment.RigInputError, match="growing-response"):
