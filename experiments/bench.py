@@ -197,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nclosed loop costs {closed:.2f}x bare stepping (goal <= 1.5x)")
     for name, wall, _ in rows:
         if name.startswith("emulated"):
-            print(f"{name} costs {wall / steps / bare:.2f}x bare stepping (goal <= 1.5x)")
+            print(f"{name} costs {wall / steps / bare:.2f}x bare stepping (goal <= 1.5x; issue 18's <= 1.2x)")
     loop_wall = rows[names.index("open loop (per-sample loop)")][1]
     for name, wall, _ in rows:
         if name.startswith("wind tunnel"):

@@ -22,16 +22,20 @@ def air_rows(prm, article, base_rig, speed: float, volts, duration_s: float, see
     for label, hold in (("per physics step", "step"), ("per sample, held", "sample"), ("per sample, midpoint", "midpoint")):
         tunnel_rig = experiment.Rig(article, physics_hook=tunnel.WindTunnel(tm, speed, aero["density"], hold=hold))
         rows.append((f"wind tunnel {speed:g} m/s, aero {label}", *best(lambda: tunnel_rig.run(volts, None, duration_s, seed=seed).status)))
-    emu, emu_rig = wind_tunnel.emulated_rig(emulation.build(tm, article), article, speed, aero["density"], volts)
-    ran = []
+    em = emulation.build(tm, article)
+    # The emulator as the hardware runs it (one state-space update), then its per-step
+    # formulation (the reference it equals), side by side.
+    for per_step, label in ((False, ""), (True, ", per-step emulator")):
+        emu, emu_rig = wind_tunnel.emulated_rig(em, article, speed, aero["density"], volts, per_step=per_step)
+        ran = []
 
-    def emulated() -> str:
-        run = emu_rig.run(volts, emu, duration_s, seed=seed)
-        ran.append((base_rig.n_tare + run.metadata["recorded_samples"]) * base_rig.substeps)
-        return run.status
+        def emulated() -> str:
+            run = emu_rig.run(volts, emu, duration_s, seed=seed)
+            ran.append((base_rig.n_tare + run.metadata["recorded_samples"]) * base_rig.substeps)
+            return run.status
 
-    wall, status = best(emulated)
-    if ran[-1] < steps:
-        wall, status = wall * steps / ran[-1], f"{status} (CPU scaled from its {ran[-1]} of {steps} steps)"
-    rows.append((f"emulated wind tunnel {speed:g} m/s (dry, 4 stingers)", wall, status))
+        wall, status = best(emulated)
+        if ran[-1] < steps:
+            wall, status = wall * steps / ran[-1], f"{status} (CPU scaled from its {ran[-1]} of {steps} steps)"
+        rows.append((f"emulated wind tunnel {speed:g} m/s (dry, 4 stingers{label})", wall, status))
     return rows

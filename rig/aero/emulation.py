@@ -31,6 +31,9 @@ accelerometers y_k (in/s^2) only:
    least squares) or ``"suspension"`` (the six suspension modes) or ``"elastic"``; four forces
    cannot match sixteen modal forces, see the README's aero section for what each gives.
 
+Every stage is linear in the readings and the known excitation, so the hardware path runs as one
+precomputed state-space update (``linear_update``: the same commands to rounding).
+
 The error-source switches (``state``, ``apply``) exist for the error breakdown: ``state="true"``
 reads the simulated state at the sample (the projector Phi^T M on qpos, qvel, qacc) instead of
 the estimate; ``apply="ideal"`` puts the four forces at the attachment sites as ``qfrc_applied``
@@ -199,6 +202,11 @@ class Emulator:
     ``excitation_n`` (n, 2): the known gust excitation forces per experiment sample (N), fed to
     the estimator's model; ``delay_substeps``: where in the sample an ideal force takes effect
     (the loop's computational delay). ``commands`` keeps each sample's four forces (N).
+
+    For ``state="estimate", apply="stingers"`` (the hardware path) a sample is one precomputed
+    state-space update (``linear``, from ``linear_update``; the observer then only holds the
+    filter's matrices); ``per_step=True`` keeps the per-step formulation (``step_by_step``),
+    which the other variants always use.
     """
 
     dt = 1 / 500.0
@@ -208,7 +216,8 @@ class Emulator:
     n_outputs = 4
 
     def __init__(self, em: EmulationModel, speed: float, density: float, *, match: str = "suspension", state: str = "estimate",
-                 apply: str = "stingers", excitation_n: np.ndarray | None = None, delay_substeps: int = 1, substeps: int = 8):
+                 apply: str = "stingers", excitation_n: np.ndarray | None = None, delay_substeps: int = 1, substeps: int = 8,
+                 per_step: bool = False):
         if state not in STATES or apply not in APPLY:
             raise ValueError(f"emulator state {state!r} / apply {apply!r}: expected {STATES} / {APPLY}")
         if em.Batt.shape[1] != len(STINGERS) and apply == "stingers":
@@ -230,12 +239,21 @@ class Emulator:
         self.e, self.g = e[:, None], ((1 - e) / (a * self.dt))[:, None]
         self.observer = Observer(tm.basis, em.Jy, em.Bh, em.noise, self.dt) if state == "estimate" else None
         self.excitation = None if excitation_n is None else np.asarray(excitation_n, dtype=float)
+        if self.excitation is not None and (self.excitation.ndim != 2 or self.excitation.shape[1] != 2
+                                            or not np.all(np.isfinite(self.excitation))):
+            raise ValueError(f"emulator excitation_n of shape {self.excitation.shape}: expected finite gust forces (n, 2) N")
         self.gust_cols = [STINGERS.index("gust_left"), STINGERS.index("gust_right")]
         self.every_substep = apply != "stingers"
         self.delay_substeps, self.substeps = int(delay_substeps), int(substeps)
         # Distributed: the box forces' generalised force per Roger term on the modal state.
         self.Gd = [tm.G[0], r * tm.G[1], r * r * tm.G[2], *tm.G[3:]]
         self.data = None
+        # The hardware path reads nothing but y and the known excitation, all of it linear: one
+        # state-space update (``linear_update``) in place of the per-step formulation.
+        self.linear = self.first = None
+        if state == "estimate" and apply == "stingers" and not per_step:
+            self.first, self.linear = linear_update(self)
+            self._u = np.zeros(self.linear.n_inputs)
         self.reset()
 
     # -- the controller contract
@@ -243,12 +261,27 @@ class Emulator:
         m = self.em.tm.basis.m
         self.X = np.zeros((len(self.Alag), m))
         self.eta_prev = np.zeros(m)
-        self.F_applied = np.zeros(m)
+        self._F_applied = np.zeros(m)
         self.k = 0
         self.commands: list[np.ndarray] = []
         self.pending = self.current = np.zeros(self.em.Batt.shape[0])
         if self.observer is not None:
             self.observer.reset()
+        if self.linear is not None:
+            self.linear.reset()
+
+    @property
+    def F_applied(self) -> np.ndarray:
+        """(m,) the modal force the estimator's model applies over the sample after the last one."""
+        return self.em.Bh @ self.linear.x[-4:] if self.linear is not None else self._F_applied
+
+    def add_applied(self, forces_n: np.ndarray) -> None:
+        """Tell the estimator's model of the applied force about stinger forces (4,) N commanded
+        beside the emulator's own over the sample after the last one (a suppression controller's)."""
+        if self.linear is not None:
+            self.linear.x[-4:] += forces_n
+        else:
+            self._F_applied = self._F_applied + self.em.Bh @ forces_n
 
     def _known_force(self, k: int) -> np.ndarray:
         if self.excitation is None or k >= len(self.excitation):
@@ -256,10 +289,27 @@ class Emulator:
         return self.em.Bh[:, self.gust_cols] @ self.excitation[k]
 
     def step(self, y: np.ndarray) -> np.ndarray:
+        if self.linear is None:
+            return self.step_by_step(y)
+        u, k = self._u, self.k
+        u[:4] = y
+        u[4:] = self.excitation[k] if self.excitation is not None and k < len(self.excitation) else 0.0
+        if k == 0:  # the lag states' first update skipped: the first sample's own update
+            self.first.x[:] = self.linear.x
+            f = self.first.step(u)
+            self.linear.x[:] = self.first.x
+        else:
+            f = self.linear.step(u)
+        self.k = k + 1
+        self.commands.append(f)
+        return f.copy()
+
+    def step_by_step(self, y: np.ndarray) -> np.ndarray:
+        """One sample as the DAQ computes it, step by step (the state-space form's reference)."""
         tm = self.em.tm
         F_known = self._known_force(self.k)
         if self.observer is not None:
-            eta, deta, ddeta = self.observer.update(np.asarray(y, float), None, self.F_applied + F_known)
+            eta, deta, ddeta = self.observer.update(np.asarray(y, float), None, self._F_applied + F_known)
         else:
             d = self.data
             eta = tm.projector @ (d.qpos - tm.qpos_eq)
@@ -273,11 +323,11 @@ class Emulator:
         if self.apply_mode == "distributed":
             z = [eta, deta, ddeta, *self.X]
             self.pending = self.q_inf * sum(G @ zt for G, zt in zip(self.Gd, z))
-            self.F_applied = Q  # the box forces' projection on the modes is the modal RFA's
+            self._F_applied = Q  # the box forces' projection on the modes is the modal RFA's
             f = np.zeros(4)
         else:
             f = self.R @ Q
-            self.F_applied = self.em.Bh @ f
+            self._F_applied = self.em.Bh @ f
             if self.apply_mode == "ideal":
                 self.pending = self.em.Batt @ f
                 f = np.zeros(4)
@@ -296,6 +346,33 @@ class Emulator:
         self.data = data
         data.qfrc_applied[:] = 0.0
         self.current = self.pending = np.zeros(model.nv)
+
+
+def linear_update(emu: Emulator):
+    """(first, steady) ``DiscreteController`` pair equal to ``emu.step_by_step`` for
+    ``state="estimate", apply="stingers"``: inputs u (6,) [y (4,) in/s^2, the known gust excitation
+    (2,) N], outputs the four stinger forces (N), state [the observer's prediction (2m,), the lag
+    states (n_lags m,), eta at the last sample (m,), the last sample's stinger forces (4,)].
+    Every stage of a sample (the filter, Roger's lags, the apparent mass, the reduction) is
+    linear in these; the first sample's update (``first``) skips the lags' update as the
+    per-step form does, every later one is ``steady``."""
+    from rig.experiment.controller import DiscreteController
+
+    obs, Bh = emu.observer, emu.em.Bh
+    m, nl = emu.em.tm.basis.m, len(emu.Alag)
+    sizes = (2 * m, nl * m, m, 4, 4, 2)
+    p, X, eta_prev, f_prev, y, w = np.split(np.eye(sum(sizes)), np.cumsum(sizes)[:-1])
+    F = Bh @ f_prev + Bh[:, emu.gust_cols] @ w  # the applied modal force the filter is told
+    x = p + obs.L @ (y - obs.Cy @ p - obs.Dy @ F)
+    eta, deta, ddeta = x[:m], x[m:], obs.acc_x @ x + obs.acc_F @ F
+    n = sum(sizes[:4])
+    pair = []
+    for lags in (X, (emu.e[:, :, None] * X.reshape(nl, m, -1) + emu.g[:, :, None] * (eta - eta_prev)).reshape(nl * m, -1)):
+        Q = emu.q_inf * (emu.A0 @ eta + emu.A1 @ deta + emu.A2 @ ddeta + np.einsum("lij,ljn->in", emu.Alag, lags.reshape(nl, m, -1)))
+        f = emu.R @ Q
+        nxt = np.vstack([obs.Ad @ x + obs.Bd @ F, lags, eta, f])
+        pair.append(DiscreteController(nxt[:, :n], nxt[:, n:], f[:, :n], f[:, n:], emu.dt, name=emu.name))
+    return tuple(pair)
 
 
 class _HookView:

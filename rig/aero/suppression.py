@@ -440,7 +440,6 @@ class Superposed:
         self.emulator, self.controller = emulator, controller
         self.dt = emulator.dt
         self.name = f"{emulator.name}+{controller.name}"
-        self.B_ail = emulator.em.Bh[:, list(AILERONS)]
 
     def reset(self) -> None:
         self.emulator.reset()
@@ -450,7 +449,9 @@ class Superposed:
         f = np.array(self.emulator.step(y), dtype=float)
         u = self.controller.step(y)
         f[list(AILERONS)] += u
-        self.emulator.F_applied = self.emulator.F_applied + self.B_ail @ u
+        extra = np.zeros(4)
+        extra[list(AILERONS)] = u
+        self.emulator.add_applied(extra)
         return f
 
 

@@ -54,6 +54,8 @@ class DiscreteController:
     output_unit: str = "N"
     x: np.ndarray = field(init=False, repr=False)
     _M: np.ndarray = field(init=False, repr=False)
+    _v: np.ndarray = field(init=False, repr=False)
+    _z: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.A, self.B, self.C, self.D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (self.A, self.B, self.C, self.D))
@@ -72,8 +74,10 @@ class DiscreteController:
         if self.output_unit not in ("N", "V"):
             raise RigInputError(f"{where}: output_unit {self.output_unit!r}, expected 'N' or 'V'")
         self.dt = float(self.dt)
-        self.x = np.zeros(n)
         self._M = np.block([[self.C, self.D], [self.A, self.B]])  # the matrices are fixed from here on
+        # The step's buffers, allocated once: _v = [x; y] (x a view of it), _z = [u; x+].
+        self._v, self._z = np.zeros(n + self.B.shape[1]), np.zeros(self.C.shape[0] + n)
+        self.x = self._v[:n]
 
     @property
     def n_states(self) -> int:
@@ -88,13 +92,16 @@ class DiscreteController:
         return self.C.shape[0]
 
     def reset(self) -> None:
-        self.x = np.zeros(self.n_states)
+        self.x[:] = 0.0
 
     def step(self, y: np.ndarray) -> np.ndarray:
-        """u[k] (2,) for y[k] (4,); advances the state. One stacked product: [u; x+] = M [x; y]."""
-        z = self._M @ np.concatenate((self.x, y))
-        self.x = z[self.n_outputs:]
-        return z[:self.n_outputs]
+        """u[k] (2,) for y[k] (4,); advances the state (``x``, updated in place). One stacked
+        product into the preallocated buffer: [u; x+] = M [x; y]."""
+        v, z, n = self._v, self._z, len(self.x)
+        v[n:] = y
+        np.dot(self._M, v, out=z)
+        v[:n] = z[len(z) - n:]
+        return z[:len(z) - n].copy()
 
     def spectral_radius(self) -> float:
         return float(np.max(np.abs(np.linalg.eigvals(self.A)))) if self.n_states else 0.0

@@ -114,6 +114,63 @@ def test_observer_recovers_the_modal_state_of_its_model(emulation_model):
     assert np.all(obs.error_time_constants() > 0)
 
 
+def test_the_collapsed_update_commands_the_per_step_forces(emulation_model):
+    """The hardware path's one state-space update (``linear_update``) against the per-step
+    formulation on the same random readings and known excitation (shorter than the run, so it
+    ends inside it), with a suppression controller's forces told to both (``add_applied``) on
+    every other sample: the same force commands to floating-point reassociation (1e-12 of their
+    peak), the same modal force applied, and again after a reset."""
+    from rig.aero import emulation
+
+    em, aero = emulation_model
+    rng = np.random.default_rng(7)
+    n = 600
+    exc = 0.5 * rng.standard_normal((n - 150, 2))
+    Y, extra = 40.0 * rng.standard_normal((n, 4)), 0.2 * rng.standard_normal((n, 4))
+    new = emulation.Emulator(em, 25.0, aero["density"], excitation_n=exc)
+    old = emulation.Emulator(em, 25.0, aero["density"], excitation_n=exc, per_step=True)
+    assert new.linear is not None and old.linear is None
+    for _ in range(2):
+        new.reset(), old.reset()
+        f_new, f_old = [], []
+        for k, y in enumerate(Y):
+            f_new.append(new.step(y)), f_old.append(old.step(y))
+            if k % 2:
+                new.add_applied(extra[k]), old.add_applied(extra[k])
+        f_new, f_old = np.array(f_new), np.array(f_old)
+        peak = np.abs(f_old).max()
+        assert peak > 0.01
+        np.testing.assert_allclose(f_new, f_old, rtol=0, atol=1e-12 * peak)
+        np.testing.assert_allclose(np.array(new.commands), f_old, rtol=0, atol=1e-12 * peak)
+        np.testing.assert_allclose(new.F_applied, old.F_applied, rtol=0, atol=1e-12 * np.abs(old.F_applied).max())
+    # The other error-source variants keep the per-step path (they read the simulation data).
+    assert emulation.Emulator(em, 25.0, aero["density"], apply="ideal").linear is None
+    with pytest.raises(ValueError, match=r"excitation_n of shape \(450, 4\)"):
+        emulation.Emulator(em, 25.0, aero["density"], excitation_n=np.zeros((450, 4)))
+
+
+def test_a_short_dry_tunnel_run_records_what_the_per_step_emulator_gave(emulation_model, nominal):
+    """A 0.6 s chirp through the dry wind tunnel at 25 m/s (``wind_tunnel.emulated_rig``, the
+    hardware path): the collapsed emulator's accelerometer record and force commands are the
+    per-step formulation's to 1e-12 of their peaks."""
+    from rig.aero import wind_tunnel as wt
+    from rig.experiment import signals
+
+    em, aero = emulation_model
+    volts = signals.excitation("chirp", 0.6, 1.0, input="both")
+    runs = []
+    for per_step in (False, True):
+        emu, rig_ = wt.emulated_rig(em, nominal, 25.0, aero["density"], volts, per_step=per_step)
+        assert (emu.linear is None) == per_step
+        runs.append((rig_.run(volts, emu, seed=2), np.array(emu.commands)))
+    (new, c_new), (old, c_old) = runs
+    assert new.status == old.status == "ok"
+    acc_new, acc_old = new["accel_in_s2"], old["accel_in_s2"]
+    assert acc_old.shape == acc_new.shape == (len(volts), 4) and np.abs(acc_old).max() > 1.0
+    np.testing.assert_allclose(acc_new, acc_old, rtol=0, atol=1e-12 * np.abs(acc_old).max())
+    np.testing.assert_allclose(c_new, c_old, rtol=0, atol=1e-12 * np.abs(c_old).max())
+
+
 def test_emulated_mode_and_bad_match_refused(tmp_path):
     from rig.aero import wind_tunnel as wt
 

@@ -339,6 +339,26 @@ def test_controller_file_round_trip(tmp_path):
         experiment.load_controller(str(tmp_path / "bad.npz"))
 
 
+def test_controller_step_is_the_stacked_product_in_its_buffers():
+    """``DiscreteController.step`` (no allocation but its output) gives [u; x+] = [C D; A B] [x; y]
+    bit for bit, sample after sample; an output kept is not overwritten by the next step; reset
+    zeroes the state."""
+    c = experiment.random_stable_controller(10, seed=5, gain=0.3)
+    rng = np.random.default_rng(5)
+    x, kept = np.zeros(10), []
+    for y in rng.standard_normal((50, 4)):
+        u = c.step(y)
+        want = np.block([[c.C, c.D], [c.A, c.B]]) @ np.concatenate((x, y))
+        np.testing.assert_array_equal(u, want[:2])
+        np.testing.assert_array_equal(c.x, want[2:])
+        x = want[2:]
+        kept.append((u, u.copy()))
+    assert np.abs(x).max() > 0.01 and all(np.array_equal(a, b) for a, b in kept)
+    c.reset()
+    assert not c.x.any()
+    np.testing.assert_array_equal(c.step(np.ones(4)), c.D @ np.ones(4))
+
+
 # ------------------------------------------------------------------------------ files
 
 def test_hdf5_round_trip(chirp_run, tmp_path):
