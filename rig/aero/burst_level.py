@@ -59,30 +59,40 @@ def drive_force(volts: np.ndarray) -> np.ndarray:
 
 
 class Predictor:
-    """The pre-test model's response to a gust-pair drive at one speed: ``peaks(volts)`` ->
-    (largest armature excursion, m; largest accelerometer magnitude, g) over the run from rest.
+    """The pre-test model's response to stinger forces at one speed: ``peaks(volts)`` -> (largest
+    armature excursion, m; largest accelerometer magnitude, g) over a gust-pair drive from rest;
+    ``excursions(forces)`` -> the armatures' excursions (n, 4), m, for forces (n, len(stingers)), N,
+    on ``stingers`` (indices into STINGERS; default the gusts), each held over its sample.
     ``em``: the configuration's ``rig.aero.emulation.EmulationModel``; ``rate_hz``: the DAQ's."""
 
-    def __init__(self, em, speed: float, density: float, rate_hz: float = 500.0):
+    def __init__(self, em, speed: float, density: float, rate_hz: float = 500.0, stingers=GUSTS):
         from rig.aero import suppression
 
         P = suppression.aeroelastic_ss(em, speed, density, stingers=range(len(STINGERS)))
-        A, B = np.asarray(P.A), np.asarray(P.B)[:, list(GUSTS)]
+        A, B = np.asarray(P.A), np.asarray(P.B)[:, list(stingers)]
         n, k = B.shape
         big = sla.expm(np.block([[A, B], [np.zeros((k, n + k))]]) / rate_hz)
         self.Ad, self.Bd = big[:n, :n], big[:n, n:]
         m = em.tm.basis.m
         self.Cz = np.zeros((len(STINGERS), n))
         self.Cz[:, :m] = em.Bh.T
-        self.Ca, self.Da = np.asarray(P.C), np.asarray(P.D)[:, list(GUSTS)]
+        self.Ca, self.Da = np.asarray(P.C), np.asarray(P.D)[:, list(stingers)]
+
+    def states(self, forces: np.ndarray) -> np.ndarray:
+        """The state (n, states) at each sample from rest, the force (n, k) N held over it."""
+        x = np.zeros(self.Ad.shape[0])
+        X = np.empty((len(forces), len(x)))
+        for i, fi in enumerate(np.asarray(forces, float)):
+            X[i] = x
+            x = self.Ad @ x + self.Bd @ fi
+        return X
+
+    def excursions(self, forces: np.ndarray) -> np.ndarray:
+        return self.states(forces) @ self.Cz.T
 
     def peaks(self, volts: np.ndarray) -> tuple[float, float]:
         f = drive_force(volts)
-        x = np.zeros(self.Ad.shape[0])
-        X = np.empty((len(f), len(x)))
-        for i, fi in enumerate(f):  # the state at each sample, then the force held over it
-            X[i] = x
-            x = self.Ad @ x + self.Bd @ fi
+        X = self.states(f)
         z = np.abs(X @ self.Cz.T).max()
         a = np.abs(X @ self.Ca.T + f @ self.Da.T).max() / IN_S2_PER_G
         return float(z), float(a)

@@ -39,7 +39,7 @@ def partner_block(p_part: complex, p_watched: complex) -> tuple[float, float, fl
 
 
 def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, float, float], p_part: complex,
-                     p_watched: complex, others=()) -> complex | None:
+                     p_watched: complex, others=(), excursions=None, friction_n: float | None = None) -> complex | None:
     """The partner's pole (1/s) from its own free-decay window ``block`` (``partner_block``) of
     ``signal`` (n, c): a least-squares fit of two damped sinusoids with shared poles on every
     channel (variable projection: amplitudes and phases linear, the partner's pole nonlinear,
@@ -50,12 +50,15 @@ def identify_partner(signal: np.ndarray, rate_hz: float, block: tuple[float, flo
     the watched root known the window holds one unknown root. ``others``: the pre-test poles of
     the window's other roots (``window_roots``), fitted free beside the partner from there: a
     root left out of the model biases the partner (the pitch and, in the loaded configurations,
-    the roll beside the heave at 0.9 V_f: README, The article in air). Without the bearings'
-    friction in the model (``rig.aero.coulomb_decay``): in this window, a few of the partner's
-    time constants, its terms overfit (README). None if the fit fails."""
-    roots = coulomb_decay.identify_roots(signal, rate_hz, int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz)),
-                                         abs(p_part.imag) / (2 * np.pi), [p_part, *others], [p_watched])
-    return None if roots is None else roots[0]
+    the roll beside the heave at 0.9 V_f: README, The article in air). ``excursions`` and
+    ``friction_n`` (N): the bearings' Coulomb friction in the model at the size identified on the
+    watched root's decay, held (``rig.aero.coulomb_decay``): the window, a few of the partner's
+    time constants, holds too little of it to tell its size from the partner's damping (README).
+    None if the fit fails."""
+    fit = coulomb_decay.identify_roots(signal, rate_hz, int(round(block[1] * rate_hz)), int(round(block[2] * rate_hz)),
+                                       abs(p_part.imag) / (2 * np.pi), [p_part, *others], [p_watched],
+                                       excursions=excursions if friction_n is not None else None, friction_n=friction_n)
+    return None if fit is None else fit.roots[0]
 
 
 def window_roots(roots, rate_hz: float, p_part: complex, p_watched: complex) -> list[complex]:

@@ -173,25 +173,22 @@ def identify_decay(signal: np.ndarray, rate_hz: float, start: int, p_expected: c
     return Identified(float(p.imag / (2 * np.pi)), pk.damping_ratio_of(p), float(p.real), partner, complex(p))
 
 
-def friction_aware(ident: Identified, encoders: np.ndarray, rate_hz: float, start: int, em: emulation.EmulationModel, speed: float,
-                   density: float, p_watched: complex, p_part: complex, others) -> Identified:
+def friction_aware(ident: Identified, encoders: np.ndarray, rate_hz: float, start: int, excursions, p_watched: complex,
+                   p_part: complex, others) -> tuple[Identified, float | None]:
     """The watched root of a margin run re-fitted with the bearings' Coulomb friction in the model
     (``rig.aero.coulomb_decay``): on the encoders' free decay from sample ``start`` to the end,
     the root started at ERA's pole (``ident``), the partner ``p_part`` and the window's other
     structural pre-test roots ``others`` (1/s) fitted free beside it from their pre-test values
-    (as the partner's fit does), every one of them driven by the four bearings' friction through
-    its input shape on the pre-test model at ``speed`` (m/s; ``em``). ``ident`` unchanged if the
-    fit fails."""
-    P = suppression.aeroelastic_ss(em, speed, density, stingers=range(len(suppression.STINGERS)))
-    A, B = np.asarray(P.A), np.asarray(P.B)
-    beside = [p_part, *others]
-    roots = coulomb_decay.identify_roots(encoders, rate_hz, start, len(encoders), abs(p_watched.imag) / (2 * np.pi),
-                                         [ident.pole, *beside], shapes=coulomb_decay.input_shapes(A, B, [p_watched, *beside]))
-    if roots is None:
-        return ident
-    p = roots[0]
+    (as the partner's fit does), the friction's forced response from the pre-test model's
+    ``excursions`` (``burst_level.Predictor.excursions`` on every stinger), its size fitted.
+    Returns the root and the friction's size (N), or ``ident`` and None if the fit fails."""
+    fit = coulomb_decay.identify_roots(encoders, rate_hz, start, len(encoders), abs(p_watched.imag) / (2 * np.pi),
+                                       [ident.pole, p_part, *others], excursions=excursions)
+    if fit is None:
+        return ident, None
+    p = fit.roots[0]
     return replace(ident, frequency_hz=float(p.imag / (2 * np.pi)), damping_ratio=pk.damping_ratio_of(p), growth_rate=float(p.real),
-                   pole=complex(p))
+                   pole=complex(p)), fit.friction_n
 
 
 # ---- flutter-speed predictions
@@ -255,6 +252,7 @@ class SpeedResult:
     partner: complex | None
     predicted: complex
     predicted_partner: complex | None = None
+    friction_n: float | None = None  # the bearings' Coulomb force's size identified on the watched decay (N)
     files: list[Path] = field(default_factory=list)
 
 
@@ -474,11 +472,14 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
         ident = identify_decay(enc, run.sample_rate_hz, start, p_watch, p_partner=p_part)
         if ident is None:  # a short record (stopped early): from mid-burst
             ident = identify_decay(enc, run.sample_rate_hz, int(round((t0 + burst_s / 2) * 500)), p_watch, p_partner=p_part)
+        excursions, friction_n = None, None
         if ident is not None and block is not None and mode == "truth":
             burst_em = burst_em if burst_em is not None else (em if em is not None else emulation.build(tm, article))
-            ident = friction_aware(ident, enc, run.sample_rate_hz, start, burst_em, float(U), density, p_watch, p_part, others)
+            excursions = burst_level.Predictor(burst_em, float(U), density, stingers=range(len(suppression.STINGERS))).excursions
+            ident, friction_n = friction_aware(ident, enc, run.sample_rate_hz, start, excursions, p_watch, p_part, others)
         if ident is not None and block is not None:
-            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole, others))
+            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole, others,
+                                                            excursions, friction_n))
         fell = False
         if floor is not None:
             burst_end, period_n = int(round((t0 + burst_s) * 500)), int(round(2 * np.pi / abs(p_watch.imag) * 500))
@@ -493,7 +494,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             status = "decaying" if ident.growth_rate < 0 else "growing"
         res = SpeedResult(float(U), *(np.nan,) * 3, status, run.status, None, p_pre) if ident is None else \
             SpeedResult(float(U), ident.frequency_hz, ident.damping_ratio, ident.growth_rate, status, run.status, ident.partner, p_pre)
-        res.predicted_partner = p_part
+        res.predicted_partner, res.friction_n = p_part, friction_n
         h5 = write_run(out / f"{name}.h5", run, extra={"airspeed_m_s": float(U), "airspeed_unit": "m/s",
                                                        "density_kg_m3": float(density)},
                        datasets=_aero_datasets(hook) if hook is not None else _emulation_datasets(getattr(ctrl, "emulator", ctrl)))
