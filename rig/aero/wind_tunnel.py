@@ -25,9 +25,9 @@ interlock) with the tunnel's aerodynamics (``rig.aero.tunnel``) as its physics h
    The heavily damped partner is gone within seconds of a burst at the watched root's frequency,
    so the watched root's 20 s decay holds little of it.
    **The bearings' friction** (truth, the same margin runs): the armatures' Coulomb friction
-   biases a linear fit of the watched root's small free decay, so that root is re-fitted from
-   ERA's pole with the friction in the model (``friction_aware``, ``rig.aero.coulomb_decay``);
-   the partner's fit then holds that root.
+   biases a linear fit of a free decay, so the watched root is re-fitted from ERA's pole with
+   the friction in the model, its size identified on that 20 s decay (``friction_aware``,
+   ``rig.aero.coulomb_decay``); the partner's fit then holds that root and that size.
 3. **Predictions from the subcritical speeds** (those at or below ``SUBCRITICAL_FRACTION`` of the
    pre-test flutter speed that decayed): the damping trend (growth rate against speed, a
    quadratic through the points, its first zero above the last) and the Zimmerman-Weissenburger

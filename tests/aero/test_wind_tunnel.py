@@ -368,12 +368,14 @@ def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
     assert status[-2] == "decaying" and (status[-1] == "growing" or status[-1].startswith("stopped by the interlock"))
     assert test.flutter["tunnel: growth-rate zero crossing"] == pytest.approx(vf, rel=0.01)
     assert test.flutter["flutter margin on the pre-test roots (same speeds)"] == pytest.approx(vf, rel=0.03)
-    # The margin's partner is identified at every subcritical speed (0.6-0.9 V_f). Its accuracy is
-    # held on the twin without the armatures' bearing friction, where the twin's roots are known
-    # (``test_the_identification_recovers_...``): with the friction it moves by -1.7..+0.9 % in
-    # frequency and -0.011..+0.031 in damping ratio from the p-method's (README, The article in air).
+    # The margin's partner is identified at every subcritical speed (0.6-0.9 V_f), with the bearings'
+    # friction in its window at the size identified on the watched root's decay: a Coulomb force
+    # (positive), of the units' size (0.005 N nominal, 10 % spread). The roots' accuracy:
+    # ``test_flutter_margin_on_the_identified_roots_...`` and, where the twin's roots are known,
+    # ``test_the_identification_recovers_...``.
     sub = [r for r in test.results if r.speed <= wt.SUBCRITICAL_FRACTION * vf * (1 + wt.SPEED_ROUNDING)]
     assert len(sub) == 4 and all(r.partner is not None for r in sub)
+    assert all(0.5 * 0.005 < r.friction_n < 1.5 * 0.005 for r in sub)
     rows = list(csv.DictReader(open(tmp_path / "wind_tunnel.csv")))
     assert len(rows) == 6 and set(rows[0]) == set(wt.WIND_TUNNEL_HEADER)
     import h5py
@@ -388,11 +390,17 @@ def test_tunnel_flutter_speed_matches_the_p_method(tunnel_config0):
 def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent(tunnel_config0):
     """Issue 16's target: the Zimmerman-Weissenburger margin on the identified roots from <= 0.9
     V_f predicts the p-method's flutter speed within 3 % (configuration 0), and the tunnel's own
-    crossing within 3 %: met since the watched root's fit models the armatures' bearing friction
-    (``wind_tunnel.friction_aware``). Partly by cancellation: configuration 0's partner, fitted
-    without the friction, is still off at 0.9 V_f (README, The article in air: configuration 6
-    is the one left outside 3 %)."""
+    crossing within 3 %: met since both roots' fits model the armatures' bearing friction, its
+    size identified on the watched decay and held in the partner's window (``wind_tunnel.
+    friction_aware``). Not by cancellation: each root is held to the p-method's at 0.6-0.9 V_f,
+    the watched within 0.2 % in frequency and 2e-3 in damping ratio, the partner within 0.5 % and
+    0.01 (README, The article in air: all seven configurations)."""
     test, _ = tunnel_config0
+    for r in test.results[:4]:
+        assert r.frequency_hz * 2 * np.pi == pytest.approx(r.predicted.imag, rel=2e-3)
+        assert r.damping_ratio == pytest.approx(pk.damping_ratio_of(r.predicted), abs=2e-3)
+        assert abs(r.partner.imag) == pytest.approx(r.predicted_partner.imag, rel=5e-3)
+        assert pk.damping_ratio_of(r.partner) == pytest.approx(pk.damping_ratio_of(r.predicted_partner), abs=0.01)
     zw = test.flutter["flutter margin (Zimmerman-Weissenburger, subcritical)"]
     assert zw is not None and zw == pytest.approx(VF0, rel=0.03)
     assert zw == pytest.approx(test.flutter["tunnel: growth-rate zero crossing"], rel=0.03)
@@ -402,16 +410,18 @@ def test_flutter_margin_on_the_identified_roots_predicts_within_3_percent(tunnel
 def test_the_identification_recovers_the_roots_of_the_twin_without_bearing_friction(tmp_path, monkeypatch):
     """The identification's own error, on the twin whose sampled map has the p-method's roots to
     1e-4 once the armatures' bearing friction is taken out (``twin_roots``; friction has no
-    linearisation about rest): configuration 0 at 0.6-0.9 V_f, the watched root's 20 s fit with
-    the bearings' friction modelled (its terms idle here) within 0.1 % in frequency and 1e-3 in
-    damping ratio (ERA alone: 1e-4; the friction's terms cost up to 5.5e-4 at 0.9 V_f), the
-    partner's window fit within 0.5 % and 0.005, and the margin's prediction within 1 % of the
-    p-method's flutter speed."""
+    linearisation about rest): configuration 0 at 0.6-0.9 V_f, the friction's size identified on
+    the watched decay under a fifth of the units' 0.005 N (zero at its bound where the fit would
+    make it negative), the watched root's 20 s fit with the bearings' friction modelled within
+    0.1 % in frequency and 1e-3 in damping ratio (ERA alone: 1e-4), the partner's window fit, that
+    size held, within 0.5 % and 0.005, and the margin's prediction within 1 % of the p-method's
+    flutter speed."""
     from rig.hardware import actuators
 
     monkeypatch.setitem(actuators.NOMINAL, "stiction_n", 0.0)
     test = wt.run_wind_tunnel(0, [f * VF0 for f in (0.6, 0.7, 0.8, 0.9)], tmp_path)
     for r in test.results:
+        assert 0 <= r.friction_n < 0.2 * 0.005
         assert r.frequency_hz * 2 * np.pi == pytest.approx(r.predicted.imag, rel=1e-3)
         assert r.damping_ratio == pytest.approx(pk.damping_ratio_of(r.predicted), abs=1e-3)
         assert abs(r.partner.imag) == pytest.approx(r.predicted_partner.imag, rel=5e-3)
