@@ -478,8 +478,7 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
             excursions = burst_level.Predictor(burst_em, float(U), density, stingers=range(len(suppression.STINGERS))).excursions
             ident, friction_n = friction_aware(ident, enc, run.sample_rate_hz, start, excursions, p_watch, p_part, others)
         if ident is not None and block is not None:
-            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole, others,
-                                                            excursions, friction_n))
+            ident = replace(ident, partner=identify_partner(enc, run.sample_rate_hz, block, p_part, ident.pole, others, excursions, friction_n))
         fell = False
         if floor is not None:
             burst_end, period_n = int(round((t0 + burst_s) * 500)), int(round(2 * np.pi / abs(p_watch.imag) * 500))
