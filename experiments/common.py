@@ -86,9 +86,9 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--configurations", type=Path, default=DEFAULT_CONFIGURATIONS)
 
 
-def add_loop_arguments(p: argparse.ArgumentParser) -> None:
-    """The loops of a campaign and where they run: --controllers, --workers/--scheduler, seeds, model."""
-    p.add_argument("--controllers", type=loop_list, default=None, help="'all' (default), suite names and/or .npz files; 'none' for open loop only")
+def add_loop_arguments(p: argparse.ArgumentParser, controllers=loop_list) -> None:
+    """The loops of a campaign and where they run: --controllers (parsed by ``controllers``), --workers/--scheduler, seeds, model."""
+    p.add_argument("--controllers", type=controllers, default=None, help="'all' (default), suite names and/or .npz files; 'none' for open loop only")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores; 1: in this process)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port) instead of local workers")
     p.add_argument("--seed", type=int, default=0, help="base seed (default 0); each run's seed derives from it and its specification")

@@ -23,6 +23,7 @@ each controller's design model with the thesis's measured U; each draw's delta i
 surveyed table-mode frequencies against the nominal configuration's (least squares).
 
     ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K] [--flutter-uncertainty bag-set|bags|thesis|twin]
+                        [--controllers all|FS-Hinf,FS-Hinf-nominal,FS-LQG-nominal]
 
 The article in air instead (``rig.campaign.flutter_margin``): the p-method flutter of each draw, of
 the seven configurations, and the robust flutter margin over the modal delta (configuration 0,
@@ -34,8 +35,14 @@ measured U only; repeated scalar and independent deltas), for the first instabil
 DIR/flutter_uncertainty.csv (the U used), DIR/montecarlo_flutter.csv (per draw),
 DIR/montecarlo_flutter_summary.csv (fraction of draws stable at V m/s, flutter-speed percentiles,
 the margins), DIR/robust_flutter.csv (the margins against the configurations) and
-DIR/flutter_configurations.csv. The loop arguments (--controllers, --signal, --workers, ...) do not
-apply to it.
+DIR/flutter_configurations.csv. With --controllers (suppression laws designed on one model,
+``rig.aero.closed_loop_margin.LAWS``; 'all' for every one; ``bag-set`` only) the closed-loop
+margin too (``rig.campaign.flutter_margin_closed_loop``): each law redesigned at every speed of a
+1 m/s grid, the crossing bisected with the law designed there, the set's worst member searched as
+the open loop's; DIR/robust_flutter_closed_loop.csv, DIR/flutter_configurations_closed_loop.csv,
+DIR/montecarlo_flutter_closed_loop.csv (per draw and law, stable at V m/s with the law designed
+there) and DIR/montecarlo_flutter_closed_loop_summary.csv. The other loop arguments (--signal,
+--workers, ...) do not apply to it.
 """
 
 from __future__ import annotations
@@ -47,7 +54,7 @@ from pathlib import Path
 from rig.campaign import runs
 from rig.campaign.driver import LoopRequest, Refused, failed_runs
 from rig.campaign.montecarlo import MonteCarloSpec
-from rig.experiments.common import add_loop_arguments, positive_int
+from rig.experiments.common import add_loop_arguments, loop_list, positive_int
 from rig.report.montecarlo import run_and_report
 
 DEFAULT_OUT = Path("results/montecarlo")
@@ -65,12 +72,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=float, default=None, help="with --wind-tunnel: air speed at which stability is counted (m/s)")
     p.add_argument("--flutter-uncertainty", choices=("bag-set", "bags", "thesis", "twin"), default=None,
                    help="with --wind-tunnel: the margin's uncertainty (default the parameter file's [uncertainty] flutter_margin_U)")
-    add_loop_arguments(p)
+    add_loop_arguments(p, controllers=str)  # parsed in main: suite loops, or with --wind-tunnel suppression laws
     return p
 
 
+def controllers(p: argparse.ArgumentParser, args) -> list[str] | None:
+    """--controllers as the mode reads it: the suite's loops, or with --wind-tunnel the closed-loop margin's laws."""
+    from rig.aero.closed_loop_margin import LAWS, check_controllers
+
+    if args.controllers is None:
+        return None
+    try:
+        if not args.wind_tunnel:
+            return loop_list(args.controllers)
+        names = [] if args.controllers == "none" else list(LAWS) if args.controllers == "all" else [
+            t.strip() for t in args.controllers.split(",") if t.strip()]
+        return list(check_controllers(names))
+    except (argparse.ArgumentTypeError, ValueError) as exc:
+        p.error(f"--controllers {args.controllers!r}: {exc}")
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    args.controllers = controllers(parser, args)
     prog = "ironbird montecarlo"
     if args.wind_tunnel or args.speed is not None or args.flutter_uncertainty:
         return wind_tunnel(args, prog)
@@ -109,7 +134,8 @@ def wind_tunnel(args, prog: str) -> int:
         print(f"{prog}: --speed goes with --wind-tunnel (so does --flutter-uncertainty), and --wind-tunnel needs --speed (m/s)", file=sys.stderr)
         return 2
     spec = FlutterMonteCarloSpec(out=args.out, samples=args.samples, speed=args.speed, draw_seed=args.draw_seed,
-                                 parameters=args.parameters, configurations=args.configurations, uncertainty=args.flutter_uncertainty)
+                                 parameters=args.parameters, configurations=args.configurations, uncertainty=args.flutter_uncertainty,
+                                 controllers=tuple(args.controllers or ()))
     try:
         result = run_flutter_montecarlo(spec, progress=lambda text: print(text, flush=True))
     except ValueError as exc:
@@ -119,6 +145,11 @@ def wind_tunnel(args, prog: str) -> int:
 
     print(markdown(SUMMARY_HEADER, result.summary))
     print(markdown(ROBUST_HEADER, result.robust_rows))
+    if result.closed_rows is not None:
+        from rig.campaign.flutter_margin_closed_loop import ROBUST_HEADER as CLOSED, SUMMARY_HEADER as CLOSED_SUMMARY
+
+        print(markdown(CLOSED_SUMMARY, result.closed_summary))
+        print(markdown(CLOSED, result.closed_rows))
     print(f"{prog}: wrote {', '.join(f.name for f in result.files)} to {args.out}")
     return 0
 

@@ -32,10 +32,14 @@ from rig.aero import emulation, robust_flutter, suppression
 FAMILY = np.linspace(0.0, 1.0, 11)  # delta: the bare article to the heaviest loading the U fit spans
 
 
+def with_basis(em: emulation.EmulationModel, basis) -> emulation.EmulationModel:
+    """``em`` with its structure replaced by ``basis`` (``ModalBasis`` on the same mode shapes)."""
+    return dataclasses.replace(em, tm=dataclasses.replace(em.tm, basis=basis))
+
+
 def member(em: emulation.EmulationModel, U: dict[str, float], delta: float) -> emulation.EmulationModel:
     """The configuration's model with its basis the family member at ``delta`` (the margin's family)."""
-    basis = robust_flutter.perturbed(em.tm.basis, U, delta)
-    return dataclasses.replace(em, tm=dataclasses.replace(em.tm, basis=basis))
+    return with_basis(em, robust_flutter.perturbed(em.tm.basis, U, delta))
 
 
 def open_loop_growth(em: emulation.EmulationModel, speed: float, density: float) -> float:

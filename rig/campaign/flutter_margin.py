@@ -71,6 +71,7 @@ class FlutterMonteCarloSpec:
     speeds: np.ndarray | None = None
     uncertainty: str | None = None
     search_seed: int = 0
+    controllers: tuple[str, ...] = ()
 
 
 @dataclass
@@ -83,6 +84,9 @@ class FlutterMonteCarloResult:
     uncertainty: list[tuple]  # mode_uncertainty.TABLE_HEADER: the margin's U (bag_set.SET_HEADER: its ranges)
     summary: list[list]  # SUMMARY_HEADER
     files: list[Path]
+    closed_loop: object = None  # flutter_margin_closed_loop.ClosedLoop, with ``controllers``
+    closed_rows: list = None  # flutter_margin_closed_loop.ROBUST_HEADER
+    closed_summary: list = None  # flutter_margin_closed_loop.SUMMARY_HEADER
 
 
 def first_crossings(sweep) -> dict[str, tuple]:
@@ -108,18 +112,27 @@ def _check(spec: FlutterMonteCarloSpec, speeds: np.ndarray) -> None:
     if bad or 0 not in spec.config_ids:
         raise FlutterMonteCarloError(f"configurations {spec.config_ids} / structures {spec.structures}: unknown {bad}, "
                                      "or configuration 0 (the margin's nominal) missing")
+    if spec.controllers:
+        from rig.aero.closed_loop_margin import check_controllers
+
+        check_controllers(spec.controllers)
 
 
-def _set_margins(spec, setup, prm, basis, fit, nominal_modes) -> tuple[dict, list[tuple]]:
+def _set_margins(spec, setup, members: bag_set.Members) -> tuple[dict, list[tuple]]:
     """({(instability, structure): RobustFlutter}, SET_HEADER rows) of the ``bag-set`` rule on
-    configuration 0's ``basis``/``fit``, the set over the configurations' ``sandbag_ranges``."""
+    ``members`` (configuration 0's modes and fit), the set over the configurations' ``sandbag_ranges``."""
+    sets = _sets(spec, setup, members.params)
+    robust = {(name, s): bag_set.worst_case(members, sets[s], band, seed=spec.search_seed)
+              for name, band in INSTABILITIES.items() for s in spec.structures}
+    return robust, bag_set.BagSet(sets[spec.structures[0]].ranges, members.params).rows()
+
+
+def _sets(spec, setup, prm) -> dict:
+    """{structure: ``bag_set.BagSet``} over the configurations' ``sandbag_ranges``."""
     from rig.model.configurations import sandbag_ranges
 
     ranges = sandbag_ranges(setup.configs)
-    members = bag_set.Members(basis, nominal_modes, fit, setup.density, setup.speeds, prm)
-    robust = {(name, s): bag_set.worst_case(members, bag_set.BagSet(ranges, prm, s), band, seed=spec.search_seed)
-              for name, band in INSTABILITIES.items() for s in spec.structures}
-    return robust, bag_set.BagSet(ranges, prm).rows()
+    return {s: bag_set.BagSet(ranges, prm, s) for s in spec.structures}
 
 
 def bag_delta(surveyed, config: int) -> float:
@@ -163,6 +176,9 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
               else np.asarray(spec.speeds, dtype=float))
     _check(spec, speeds)
     rule = spec.uncertainty or mode_uncertainty.flutter_rule(prm.source)
+    if spec.controllers and rule != "bag-set":
+        raise FlutterMonteCarloError(f"--controllers {','.join(spec.controllers)}: the closed-loop margin is over the "
+                                     f"bag-set set; uncertainty {rule!r} has no closed-loop margin here")
     setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds, spec.configurations)
     draws = random_configurations(setup.configs, prm, spec.samples, spec.draw_seed)
     say = progress or (lambda text: None)
@@ -173,13 +189,19 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
     else:
         u_rows = mode_uncertainty.flutter_table(surveyed, rule)
         U = mode_uncertainty.flutter_U(u_rows)
-    cfg_rows, robust, family = [], {}, {}
+    cfg_rows, robust, family, closed = [], {}, {}, None
     for cid in sorted(spec.config_ids):  # 0 first: the family's nominal
-        basis, _, fit = setup.aeroelastic(rig.build_article(prm, setup.configuration(cid)))
+        article = rig.build_article(prm, setup.configuration(cid))
+        basis, _, fit = setup.aeroelastic(article)
         if cid == 0:
             basis0, fit0 = basis, fit
             if rule == "bag-set":
-                robust, u_rows = _set_margins(spec, setup, prm, basis, fit, surveyed[0].modes)
+                members = bag_set.Members(basis, surveyed[0].modes, fit, setup.density, setup.speeds, prm)
+                robust, u_rows = _set_margins(spec, setup, members)
+                if spec.controllers:
+                    from rig.campaign.flutter_margin_closed_loop import ClosedLoop
+
+                    closed = ClosedLoop.start(spec.controllers, article, basis, fit, members, setup.density, spec.speed)
             else:
                 if rule == "bags":
                     U = bag_flutter.bag_family(surveyed, basis, prm)
@@ -197,10 +219,17 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
             fam = check if rule == "bag-set" else family[name].flutter_speed(delta)[0]  # a configuration is a member of the set
             cfg_rows.append((cid, name, v, f, mode, delta, fam, check))
         say(f"configuration {cid}: " + ", ".join(f"{r[1]} {r[2]:.2f} m/s" for r in cfg_rows[-2:]))
+        if closed is not None:
+            closed.configuration(cid, setup.configuration(cid), article, basis, fit)
+            say(f"configuration {cid} closed loop: " + ", ".join(f"{r[1]} {r[2]:.2f} m/s ({r[4]}, top {r[5]:.2f})"
+                                                                 for r in closed.config_rows[-len(spec.controllers):]))
 
     draw_rows = []
     for i, cfg in enumerate(draws):
-        basis, _, fit = setup.aeroelastic(rig.build_article(prm, cfg))
+        article = rig.build_article(prm, cfg)
+        basis, _, fit = setup.aeroelastic(article)
+        if closed is not None:
+            closed.draw(i, article, basis, fit)
         bags = {b.wing: b for b in cfg.sandbags}
         where = [x for w in ("left", "right") for x in ((bags[w].mass, bags[w].span, bags[w].chord_fraction) if w in bags else (0.0, "", ""))]
         for name, (v, f, mode) in first_crossings(p_sweep(basis, fit, setup.density, speeds)).items():
@@ -226,9 +255,21 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
         rob = [robust[(name, s)].robust_speed if (name, s) in robust else "" for s in rf.STRUCTURES]
         summary.append([name, len(vals), spec.speed, float(np.mean(stable)), int(vals.size - found.size), *pcts,
                         robust[(name, spec.structures[0])].nominal_speed, *rob])
+    tables = [("flutter_configurations.csv", CONFIG_HEADER, cfg_rows), ("robust_flutter.csv", ROBUST_HEADER, robust_rows),
+              ("flutter_uncertainty.csv", bag_set.SET_HEADER if rule == "bag-set" else TABLE_HEADER, u_rows),
+              ("montecarlo_flutter.csv", DRAW_HEADER, draw_rows), ("montecarlo_flutter_summary.csv", SUMMARY_HEADER, summary)]
+    closed_rows = closed_summary = None
+    if closed is not None:
+        from rig.campaign import flutter_margin_closed_loop as fc
+
+        say(f"closed-loop margins: {', '.join(spec.controllers)} over the bag set ({', '.join(spec.structures)})")
+        closed.search(_sets(spec, setup, prm), seed=spec.search_seed)
+        closed_rows, closed_summary = fc.rows(closed, {s: robust[("first", s)] for s in spec.structures})
+        tables += [("flutter_configurations_closed_loop.csv", fc.CONFIG_HEADER, closed.config_rows),
+                   ("robust_flutter_closed_loop.csv", fc.ROBUST_HEADER, closed_rows),
+                   ("montecarlo_flutter_closed_loop.csv", fc.DRAW_HEADER, closed.draw_rows),
+                   ("montecarlo_flutter_closed_loop_summary.csv", fc.SUMMARY_HEADER, closed_summary)]
     out = Path(spec.out)
-    files = [write_csv(out / name, header, _blank_nan(rows)) for name, header, rows in (
-        ("flutter_configurations.csv", CONFIG_HEADER, cfg_rows), ("robust_flutter.csv", ROBUST_HEADER, robust_rows),
-        ("flutter_uncertainty.csv", bag_set.SET_HEADER if rule == "bag-set" else TABLE_HEADER, u_rows),
-        ("montecarlo_flutter.csv", DRAW_HEADER, draw_rows), ("montecarlo_flutter_summary.csv", SUMMARY_HEADER, summary))]
-    return FlutterMonteCarloResult(spec, cfg_rows, draw_rows, robust, robust_rows, u_rows, summary, files)
+    files = [write_csv(out / name, header, _blank_nan(rows)) for name, header, rows in tables]
+    return FlutterMonteCarloResult(spec, cfg_rows, draw_rows, robust, robust_rows, u_rows, summary, files, closed, closed_rows,
+                                   closed_summary)
