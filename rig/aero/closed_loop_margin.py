@@ -6,10 +6,14 @@ Lind and Brenner's question with airspeed as a parameter then reads: the lowest 
 some member of the uncertainty set has a growing pole in the rig's sampled loop (hold, command
 delay, current loop, ADXL203 filter: ``suppression.closed_loop_poles``, the loop the laws are
 designed for and the configurations' predicted closed-loop flutter uses) with the law designed at
-V. Each member's closed-loop flutter speed is found on a fixed speed grid (``SPEEDS``) with the law
-designed at every grid speed, the first bracketed crossing refined by dyadic bisection
-(``REFINE_M_S``) with the law designed at every bisection speed; the designs are cached by speed,
-so members, configurations and draws share them. A speed at which the law has no admissible
+V. A loop's closed-loop flutter speed is found on a fixed speed grid (``SPEEDS``) with the law
+designed at every grid speed, the first bracketed crossing then either refined by dyadic bisection
+(``REFINE_M_S``) with the law designed at every bisection speed (the nominal, the configurations
+and the set's worst member) or interpolated linearly in the growth rate between the bracket's two
+grid speeds (the search's members and the draws: a bisection needs a synthesis at each new speed,
+1.5 s CPU for an H-infinity law, and the members' crossings spread over the brackets; the
+worst member found is then bisected, so the reported worst case is a member's refined speed). The
+designs are cached by speed, so members, configurations and draws share them. A speed at which the law has no admissible
 design (``suppression.DesignLimitError``) ends that search: the member is then "stable up to" the
 last designed speed, a design limit, not a flutter speed. The set's worst member is searched by
 ``rig.aero.bag_set.search`` over the same set and with the same options as the open loop's margin
@@ -91,9 +95,10 @@ class Schedule:
 
 @dataclass(frozen=True)
 class Crossing:
-    """A loop's closed-loop flutter: ``speed`` (m/s, the first unstable speed of the last bracket;
-    nan unless ``status`` is CROSSING), ``frequency_hz`` of the growing pole, ``status``, ``top``
-    (m/s: the highest speed found stable below it, nan when unstable at the lowest)."""
+    """A loop's closed-loop flutter: ``speed`` (m/s, the first unstable speed of the last bracket,
+    or the interpolated zero of the growth rate; nan unless ``status`` is CROSSING or UNSTABLE_LOW),
+    ``frequency_hz`` of the growing pole, ``status``, ``top`` (m/s: the highest speed found stable
+    below it, nan when unstable at the lowest)."""
 
     speed: float
     frequency_hz: float
@@ -111,19 +116,21 @@ def growth(em: emulation.EmulationModel, schedule: Schedule, speed: float) -> tu
     return suppression.growth(suppression.closed_loop_poles(em, speed, schedule.density, schedule(speed)))
 
 
-def flutter(em: emulation.EmulationModel, schedule: Schedule, speeds=SPEEDS, refine: float = REFINE_M_S) -> Crossing:
+def flutter(em: emulation.EmulationModel, schedule: Schedule, speeds=SPEEDS, refine: float | None = REFINE_M_S) -> Crossing:
     """The closed-loop flutter of ``em`` (see the module text): the first grid speed with a
-    growing pole, bisected to ``refine`` m/s; a design limit ends the search."""
+    growing pole, bisected to ``refine`` m/s (None: interpolated); a design limit ends the search."""
     prev = None
     for V in np.asarray(speeds, dtype=float):
         try:
             g, f = growth(em, schedule, V)
         except suppression.DesignLimitError:
-            return Crossing(math.nan, math.nan, DESIGN_LIMIT, math.nan if prev is None else prev)
+            return Crossing(math.nan, math.nan, DESIGN_LIMIT, math.nan if prev is None else prev[0])
         if g > 0:
             if prev is None:
                 return Crossing(float(V), f, UNSTABLE_LOW, math.nan)
-            lo, hi = prev, float(V)
+            (lo, g0), hi = prev, float(V)
+            if refine is None:
+                return Crossing(lo + (hi - lo) * (-g0) / (g - g0), f, CROSSING, lo)
             while hi - lo > refine:
                 mid = 0.5 * (lo + hi)
                 try:
@@ -132,15 +139,16 @@ def flutter(em: emulation.EmulationModel, schedule: Schedule, speeds=SPEEDS, ref
                     return Crossing(math.nan, math.nan, DESIGN_LIMIT, lo)
                 lo, hi, f = (lo, mid, fm) if gm > 0 else (mid, hi, f)
             return Crossing(hi, f, CROSSING, lo)
-        prev = float(V)
-    return Crossing(math.nan, math.nan, STABLE_TOP, prev)
+        prev = (float(V), g)
+    return Crossing(math.nan, math.nan, STABLE_TOP, math.nan if prev is None else prev[0])
 
 
 @dataclass
 class SetMargin:
     """The closed-loop worst case over a ``bag_set.BagSet``: ``nominal`` (configuration 0's loop),
     ``worst`` (the worst member's ``Crossing``), ``member`` its ``Configuration`` (None when no member
-    went unstable), ``members`` evaluated, ``samples`` (description, ``Crossing``) of the first stage."""
+    went unstable; ``worst`` bisected), ``members`` evaluated, ``samples`` (description, interpolated
+    ``Crossing``) of the first stage."""
 
     controller: str
     structure: str
@@ -163,7 +171,7 @@ def worst_case(members: bag_set.Members, nominal: emulation.EmulationModel, sche
         config = the_set.configuration(u)
         k = bag_set.key(config)
         if k not in seen:
-            seen[k] = (config, flutter(with_basis(nominal, members.member(config)), schedule, speeds))
+            seen[k] = (config, flutter(with_basis(nominal, members.member(config)), schedule, speeds, refine=None))
         return seen[k][1]
 
     c0 = flutter(with_basis(nominal, members.member(Configuration(0, "nominal"))), schedule, speeds)
@@ -171,7 +179,9 @@ def worst_case(members: bag_set.Members, nominal: emulation.EmulationModel, sche
                                  **search_options)
     samples = [(bag_set.describe(the_set.configuration(x)), crossing(x)) for x, _ in first]
     if math.isfinite(v):
-        return SetMargin(schedule.name, the_set.structure, c0, crossing(u), the_set.configuration(u), len(seen), samples)
+        worst = the_set.configuration(u)
+        refined = flutter(with_basis(nominal, members.member(worst)), schedule, speeds)
+        return SetMargin(schedule.name, the_set.structure, c0, refined, worst, len(seen), samples)
     # No member unstable within the designable range: the margin is the lowest top reached.
     low = min(seen.values(), key=lambda p: (p[1].top if math.isfinite(p[1].top) else math.inf))
     return SetMargin(schedule.name, the_set.structure, c0, low[1], None, len(seen), samples)

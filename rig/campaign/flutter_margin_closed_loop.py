@@ -2,7 +2,8 @@
 --controllers ...``): per suppression law (``rig.aero.closed_loop_margin.LAWS``) the worst case over
 the ``bag-set`` set (both structures of the open loop's margin), each configuration's closed-loop
 flutter on its own model and on the nominal modes, and each draw's, all in the rig's sampled loop
-with the law designed at each speed (``rig.aero.closed_loop_margin``).
+with the law designed at each speed (``rig.aero.closed_loop_margin``; the draws' crossings
+interpolated between grid speeds, as the search's members, the configurations' bisected).
 
 A configuration or member "stable up to" a design limit or the grid's top has its flutter speed
 above that speed: a bound, not a crossing. The target's clauses are judged on what is known: at or
@@ -62,7 +63,7 @@ class ClosedLoop:
     def draw(self, i: int, article, basis, fit) -> None:
         own = clm.loop_model(article, basis, fit)
         for name, sch in self.schedules.items():
-            c = clm.flutter(own, sch)
+            c = clm.flutter(own, sch, refine=None)  # interpolated, as the search's members
             try:
                 stable = bool(clm.growth(own, sch, self.speed)[0] <= 0)
             except clm.suppression.DesignLimitError:

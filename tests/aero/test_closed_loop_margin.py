@@ -105,7 +105,10 @@ def test_with_the_open_loop_the_sets_worst_case_is_the_open_loops(setup, prm, co
     cl = clm.worst_case(members, nominal[0], ZeroLaw(setup.density), rep, **opts)
     assert bs.key(cl.member) == bs.key(ol.member)
     assert cl.worst.top - 2e-3 <= ol.robust_speed <= cl.worst.speed + 2e-3
-    assert cl.worst.value <= min(c.value for _, c in cl.samples)
+    # bisected against the members' interpolated crossings: the growth rate is curved in speed, the
+    # linear interpolation over a 1 m/s bracket 0.09 m/s low at the worst member
+    interpolated = min(c.value for _, c in cl.samples)
+    assert interpolated <= cl.worst.value <= interpolated + 0.15
     assert cl.nominal.status == clm.CROSSING and cl.worst.speed < cl.nominal.speed
 
 
