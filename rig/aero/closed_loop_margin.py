@@ -18,7 +18,9 @@ design (``suppression.DesignLimitError``) ends that search: the member is then "
 last designed speed, a design limit, not a flutter speed. The set's worst member is searched by
 ``rig.aero.bag_set.search`` over the same set and with the same options as the open loop's margin
 (``rig.aero.bag_set.worst_case``), so the answer is a member and an **upper bound** on the set's
-worst-case closed-loop flutter speed.
+worst-case closed-loop flutter speed. To bound its cost a member's scan stops ``CUT_M_S`` above the
+lowest crossing found so far (a member above it cannot be the worst; it only changes which
+members a second compass start may pass through).
 
 Only laws designed on one model have a family margin in this sense (``LAWS``): FS-Hinf,
 FS-Hinf-nominal and FS-LQG-nominal are designed on configuration 0's model (FS-Hinf at its
@@ -43,6 +45,7 @@ from rig.aero.structure import ModalBasis
 
 LAWS = ("FS-Hinf", "FS-Hinf-nominal", "FS-LQG-nominal")
 SPEEDS = np.arange(26.0, 70.0 + 1e-9, 1.0)  # m/s: below every open-loop worst case (28.96) to past the laws' reach
+CUT_M_S = 2.0  # the search's members scanned no further than this above the lowest crossing found (m/s)
 REFINE_M_S = 1 / 128  # the bisection's last bracket (m/s), dyadic so that brackets share their designs
 CROSSING, UNSTABLE_LOW, DESIGN_LIMIT, STABLE_TOP = ("crossing", "unstable at the grid's lowest speed", "design limit",
                                                      "stable to the grid's top")
@@ -160,18 +163,26 @@ class SetMargin:
 
 
 def worst_case(members: bag_set.Members, nominal: emulation.EmulationModel, schedule: Schedule, the_set: bag_set.BagSet,
-               speeds=SPEEDS, **search_options) -> SetMargin:
+               speeds=SPEEDS, cut_m_s: float | None = CUT_M_S, **search_options) -> SetMargin:
     """The set's worst member for ``schedule``'s law: ``bag_set.search`` on each member's closed-loop
-    flutter speed (its matrices on the nominal modes, ``members``, in ``nominal``'s loop channels)."""
+    flutter speed (its matrices on the nominal modes, ``members``, in ``nominal``'s loop channels).
+    ``cut_m_s``: a member's scan stops above the lowest crossing found so far plus this (m/s; such
+    a member cannot be the worst, and the search takes only improvements), None scans every member
+    to the grid's top or its design limit."""
     from rig.model.configurations import Configuration
 
     seen: dict = {}
+    best = [math.inf]
+    grid = np.asarray(speeds, dtype=float)
 
     def crossing(u) -> Crossing:
         config = the_set.configuration(u)
         k = bag_set.key(config)
         if k not in seen:
-            seen[k] = (config, flutter(with_basis(nominal, members.member(config)), schedule, speeds, refine=None))
+            upto = grid if cut_m_s is None else grid[grid <= best[0] + cut_m_s + 1.0]
+            c = flutter(with_basis(nominal, members.member(config)), schedule, upto, refine=None)
+            seen[k] = (config, c)
+            best[0] = min(best[0], c.value)
         return seen[k][1]
 
     c0 = flutter(with_basis(nominal, members.member(Configuration(0, "nominal"))), schedule, speeds)
