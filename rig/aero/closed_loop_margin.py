@@ -11,7 +11,7 @@ designed at every grid speed, the first bracketed crossing then either refined b
 (``REFINE_M_S``) with the law designed at every bisection speed (the nominal, the configurations
 and the set's worst member) or interpolated linearly in the growth rate between the bracket's two
 grid speeds (the search's members and the draws: a bisection needs a synthesis at each new speed,
-1.5 s CPU for an H-infinity law, and the members' crossings spread over the brackets; the
+and the members' crossings spread over the brackets; the
 worst member found is then bisected, so the reported worst case is a member's refined speed). The
 designs are cached by speed, so members, configurations and draws share them. A speed at which the law has no admissible
 design (``suppression.DesignLimitError``) ends that search: the member is then "stable up to" the
@@ -44,7 +44,7 @@ from rig.aero.rfa import RogerRFA
 from rig.aero.structure import ModalBasis
 
 LAWS = ("FS-Hinf", "FS-Hinf-nominal", "FS-LQG-nominal")
-SPEEDS = np.arange(26.0, 70.0 + 1e-9, 1.0)  # m/s: below every open-loop worst case (28.96) to past the laws' reach
+SPEEDS = np.arange(26.0, 70.0 + 1e-9, 1.0)  # m/s: below the open loop's worst case (README) to past the laws' design limits
 CUT_M_S = 2.0  # the search's members scanned no further than this above the lowest crossing found (m/s)
 REFINE_M_S = 1 / 128  # the bisection's last bracket (m/s), dyadic so that brackets share their designs
 CROSSING, UNSTABLE_LOW, DESIGN_LIMIT, STABLE_TOP = ("crossing", "unstable at the grid's lowest speed", "design limit",
