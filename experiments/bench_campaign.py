@@ -58,11 +58,18 @@ def worker_counts(text: str) -> list[int]:
 
 
 def _timed(fn, spec):
-    """(wall s, result) of fn(spec), its progress bars silenced."""
-    t = time.perf_counter()
+    """(wall s, result) of fn(spec), its progress bars silenced; the result's counts get the
+    client's CPU time (s, this process, all its threads, a local cluster's scheduler included)."""
+    t, cpu = time.perf_counter(), executor.process_cpu_s()
     with contextlib.redirect_stderr(io.StringIO()):
         result = fn(spec)
+    result.counts["client_cpu_s"] = executor.process_cpu_s() - cpu
     return time.perf_counter() - t, result
+
+
+def _cpu(counts: dict) -> str:
+    w = counts.get("workers_cpu_s")
+    return f"{counts['client_cpu_s']:.1f} | {'-' if w is None else f'{w:.1f}'}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ironbird bench-campaign: --parameters {args.parameters}: no such file", file=sys.stderr)
         return 2
     loops = LoopRequest(args.controllers, parameters=args.parameters)
+    load0 = os.getloadavg()[0]
     counts = args.workers if 1 in args.workers else [1] + args.workers  # the speed-up's reference
     with tempfile.TemporaryDirectory(prefix="ironbird-bench-") as tmp:
         tmp = Path(tmp)
@@ -101,21 +109,22 @@ def main(argv: list[str] | None = None) -> int:
     print(f"ironbird bench-campaign: {n} runs of {args.duration:g} s (+0.5 s tare); configurations "
           f"{','.join(map(str, args.configs))}, 3 signals, OL + {','.join(args.controllers)}")
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
-          f"load average {os.getloadavg()[0]:.1f} at the end")
+          f"load average {load0:.1f} at the start, {os.getloadavg()[0]:.1f} at the end")
     print()
-    print("| executor | wall (s) | design (s) | runs alone (s) | runs/min | speed-up |")
-    print("|---|---|---|---|---|---|")
+    print("| executor | wall (s) | design (s) | runs alone (s) | runs/min | speed-up | CPU client (s) | CPU workers (s) |")
+    print("|---|---|---|---|---|---|---|---|")
     wall1 = results[1][0]
     for w, (wall, result) in results.items():
         where = " (in process)" if w == 1 else " (local Dask cluster)"
         print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {sum(result.loops.design_s.values()):.1f} | "
-              f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x |")
+              f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x | {_cpu(result.counts)} |")
     if mc is not None:
         wall, result = mc
         print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers | {wall:.1f} | "
-              f"{sum(result.loops.design_s.values()):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - |")
+              f"{sum(result.loops.design_s.values()):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
     print(f"\ntables from {', '.join(map(str, results))} workers identical: {same}")
-    print("(wall times include controller design and, for the cluster, starting its worker processes)")
+    print("(wall times include controller design and, for the cluster, starting its worker processes; CPU: user + system "
+          "time of this process and of the cluster's workers, which the machine's load does not move much)")
     if args.simulate:
         _print_simulated(results, args.simulate)
     return 0 if same else 1

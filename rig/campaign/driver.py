@@ -12,6 +12,7 @@ from typing import Callable
 
 from tqdm import tqdm
 
+from rig.campaign import designs
 from rig.campaign import executor as tasks
 from rig.campaign import runs
 from rig.model import configurations, params
@@ -75,18 +76,22 @@ def load_inputs(request: LoopRequest):
 LoopReady = Callable[[str, object], None]  # (name, DiscreteController or None): a loop is ready to run
 
 
-def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady | None = None) -> Loops:
+def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady | None = None,
+                  executor: tasks.Executor | None = None) -> Loops:
     """The open loop, the controller files (refused at once when bad), then the suite's designs
     (a failed design is left out with its cause), ``ready`` called with each loop as soon as it
-    is made (a campaign starts its runs meanwhile). Nothing is written (``save_loops`` does, once
-    the folder is claimed)."""
+    is made (a campaign starts its runs meanwhile). On a local cluster (``executor.local``) the
+    design model and each design are tasks submitted first, ahead of every run
+    (``designs.PRIORITY``; the designs in parallel once the model is built); otherwise they run
+    here (a remote cluster's workers may not see the request's files). Nothing is written (``save_loops`` does, once the folder is claimed)."""
     from tqdm import tqdm
 
     from rig.controllers import suite
-    from rig.controllers.sources import ModelError, design_models
+    from rig.controllers.sources import ModelError
     from rig.experiment import DiscreteController, RigInputError, check_controller
 
     ready = ready or (lambda name, c: None)
+    submit = executor.submit if executor is not None and executor.local else tasks.submit_here
     items = list(suite.NAMES) if request.controllers is None else request.controllers
     loops: list[tuple[str, object]] = [(runs.OPEN_LOOP, None)]
     for item in (i for i in items if i.endswith(".npz")):  # files first: a bad one is refused before designing
@@ -96,30 +101,35 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
         except (RigInputError, ValueError) as exc:
             raise Refused(f"--controllers: {exc}") from None
         loops.append((c.name, c))
+    names = [i for i in items if not i.endswith(".npz")]
+    if names:
+        built = submit(designs.design_model, request.model_source, request.identified, request.parameters,
+                       request.configurations, priority=designs.PRIORITY + len(names) + 1)
+        made_f = [submit(designs.design, n, built, priority=designs.PRIORITY + len(names) - k) for k, n in enumerate(names)]
     for name, c in loops:
         ready(name, c)
-    failed, designs, names, full, took = [], {}, [i for i in items if not i.endswith(".npz")], None, {}
+    failed, made_designs, full, took = [], {}, None, {}
     if names:
-        t = time.perf_counter()
         try:
-            model, full, _ = design_models(request.model_source, request.identified, request.parameters, request.configurations)
+            _, full, model_s = built.result()
         except (ModelError, ValueError, OSError) as exc:
             raise Refused(f"--model-source {request.model_source}: {exc}") from None
-        for name in tqdm(names, desc="designs", unit="controller", leave=False, disable=not progress):
-            made, causes = suite.design_all([name], model)
-            took[name], t = time.perf_counter() - t, time.perf_counter()
+        for k, (name, future) in enumerate(tqdm(list(zip(names, made_f)), desc="designs", unit="controller", leave=False,
+                                                disable=not progress)):
+            made, causes, seconds = future.result()
+            took[name] = seconds + (model_s if k == 0 else 0.0)  # the design model's build counted in the first
             if name in causes:
                 cause = causes[name]
                 failed.append(cause if cause.startswith(name) else f"{name}: {cause}")
                 continue
-            designs[name] = made[name]
+            made_designs[name] = made[name]
             loops.append((name, made[name].discrete()))
             ready(*loops[-1])
     seen = [n for n, _ in loops]
     dup = sorted({n for n in seen if seen.count(n) > 1})
     if dup:
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
-    return Loops(loops, failed, designs, full, took)
+    return Loops(loops, failed, made_designs, full, took)
 
 
 def save_loops(loops: Loops, out: Path) -> None:
@@ -262,7 +272,7 @@ def run_campaign(spec: CampaignSpec, recorder: Recorder | None = None) -> Campai
         executor = open_executor(spec.workers, spec.scheduler)
         targets, store = [configs[c] for c in spec.configs], runs.Store(spec.out)
         submitter = Submitter(executor, store, targets, spec.signals, settings, prm)
-        loops = prepare_loops(spec.loops, ready=submitter)
+        loops = prepare_loops(spec.loops, ready=submitter, executor=executor)
         todo = make_tasks(targets, spec.signals, loops, settings, prm)
         runs.claim_folder(spec.out, manifest("campaign", loops, settings, prm, spec.loops.model_source, configs=spec.configs,
                                              signals=spec.signals,
@@ -274,6 +284,7 @@ def run_campaign(spec: CampaignSpec, recorder: Recorder | None = None) -> Campai
     finally:
         if executor is not None:
             executor.close()
+    counts["workers_cpu_s"] = executor.workers_cpu_s
     where = f"Dask scheduler {spec.scheduler}" if spec.scheduler else f"{executor.workers} worker process(es)"
     return CampaignResult(spec, summaries, counts, loops, settings, prm, configs, where)
 

@@ -25,6 +25,7 @@ CONNECT_TIMEOUT_S = 10.0
 _ADDRESS = re.compile(r"^(tcp|tls|ws|wss)://[^\s/:]+:\d+$")
 
 
+WARM_PRIORITY = 10**9  # a local worker's ``warm`` runs before any task given to it
 MAX_RESUBMITS = 2  # per task, after a lost worker took its payload
 
 
@@ -59,13 +60,55 @@ def connect(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
         raise SchedulerError(f"Dask scheduler {address} not reachable within {timeout_s:g} s: {exc}") from None
 
 
+def start_method() -> str:
+    """How a local worker process starts: forked from this process where the platform can (it
+    inherits the imports made here, numpy, MuJoCo and the rig, instead of a fresh interpreter
+    importing them again: measured in the README, Scaling), else spawned (Dask's default). A
+    worker the nanny restarts later (after a lost one) is spawned."""
+    import multiprocessing
+
+    return "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+
+
 def local_cluster(workers: int):
     """A LocalCluster of ``workers`` single-threaded processes on 127.0.0.1 and its Client."""
+    import dask
     from dask.distributed import Client, LocalCluster
 
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    with dask.config.set({"distributed.worker.multiprocessing-method": start_method()}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=logging.ERROR)
     return cluster, Client(cluster, set_as_default=False)
+
+
+def process_cpu_s() -> float:
+    """CPU time (s, user + system) of the calling process, all its threads."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+class Done:
+    """A task computed at once in this process, with a Dask future's ``result`` (which raises
+    what the task raised, as a future's does)."""
+
+    def __init__(self, fn: Callable, args: tuple):
+        self.value = self.error = None
+        try:
+            self.value = fn(*(a.result() if isinstance(a, Done) else a for a in args))
+        except Exception as exc:  # noqa: BLE001 - re-raised by result(), where a future raises it
+            self.error = exc
+
+    def result(self):
+        if self.error is not None:
+            raise self.error
+        return self.value
+
+
+def submit_here(fn: Callable, *args, priority: int = 0) -> Done:
+    """``Executor.submit`` without an executor: computed here at once."""
+    return Done(fn, args)
 
 
 class Executor:
@@ -84,9 +127,23 @@ class Executor:
         elif self.workers > 1:
             self.cluster, self.client = local_cluster(self.workers)
             if warm is not None:
-                self._warming = [self.client.submit(warm, workers=[w], pure=False, allow_other_workers=False)
+                self._warming = [self.client.submit(warm, workers=[w], pure=False, allow_other_workers=False, priority=WARM_PRIORITY)
                                  for w in self.client.scheduler_info()["workers"]]
         self.start_s = time.perf_counter() - t  # s to start the cluster or connect (its workers may still be warming)
+        self.workers_cpu_s: float | None = None  # a local cluster's workers' CPU time (s), taken at close
+
+    @property
+    def local(self) -> bool:
+        """Whether the tasks run on this machine (in this process or a local cluster), seeing its files."""
+        return self.client is None or self.cluster is not None
+
+    def submit(self, fn: Callable, *args, priority: int = 0):
+        """One task ``fn(*args)``: a Dask future on a cluster (``args`` may hold other futures: it
+        waits for them on the cluster), else computed here at once. ``result()`` gives its value
+        or raises what ``fn`` raised."""
+        if self.client is None:
+            return submit_here(fn, *args)
+        return self.client.submit(fn, *args, pure=False, priority=int(priority))
 
     def run(self, fn: Callable, payloads: Sequence, names: Sequence[str] | None = None) -> Iterator[tuple[int, object]]:
         """Yield (index into ``payloads``, fn(payload)) as each task completes."""
@@ -99,6 +156,11 @@ class Executor:
         return Batch(self, fn)
 
     def close(self) -> None:
+        if self.cluster is not None and self.client is not None:
+            try:
+                self.workers_cpu_s = float(sum(self.client.run(process_cpu_s).values()))
+            except Exception:  # noqa: BLE001 - a figure for benchmarks only; closing must not fail for it
+                self.workers_cpu_s = None
         if self.client is not None:
             self.client.close()
         if self.cluster is not None:

@@ -6,16 +6,16 @@ its stability checked against the rig."""
 
 from __future__ import annotations
 
-import threading
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from rig.analysis.disturbance_gain import BANDS_HZ
-from rig.campaign import runs
+from rig.campaign import designs, runs
 from rig.campaign.driver import (Execution, Loops, Submitter, load_inputs, make_tasks, manifest, open_executor, prepare_loops,
                                  run_all, save_loops)
+from rig.campaign.executor import submit_here
 from rig.tables import write_csv
 
 HEADER = ("draw", "controller", "band", "norm_db", "improves_on_ol", "fitted_delta", "inside_predicted_margin", "status",
@@ -51,41 +51,6 @@ class MonteCarloResult:
         return (float(np.mean(judged)), len(judged)) if judged else None
 
 
-def predicted_margins(designs: dict, full, U: dict[str, float]) -> dict[str, tuple[float, float, list[str]]]:
-    """{name: (delta_min, delta_max, mode names)}: the interval of modal delta in which the robustness
-    analysis predicts a stable loop (the rig rows of ``ironbird robustness``: the nominal article's
-    full model in the sampled loop, ``U`` from ``rig.analysis.mode_uncertainty.rig_U``)."""
-    from rig.analysis import sampled_robustness
-
-    out = {}
-    for name, d in designs.items():
-        mg = sampled_robustness.sampled_sweep(full, d.discrete(), U, performance=False)
-        out[name] = (-mg.rs_minus.delta, mg.rs_plus.delta, list(d.model.names))
-    return out
-
-
-class Margins(threading.Thread):
-    """``predicted_margins`` on a thread (``start``) or here (``run``); ``result`` returns them or
-    raises what the sweep raised."""
-
-    def __init__(self, designs: dict, full, U: dict[str, float]):
-        super().__init__(daemon=True, name="montecarlo-margins")
-        self.args, self.value, self.error = (designs, full, U), None, None
-
-    def run(self) -> None:
-        try:
-            self.value = predicted_margins(*self.args)
-        except BaseException as exc:  # noqa: BLE001 - re-raised by result() in the caller's thread
-            self.error = exc
-
-    def result(self) -> dict:
-        if self.ident is not None:
-            self.join()
-        if self.error is not None:
-            raise self.error
-        return self.value
-
-
 def fitted_delta(freqs: dict, nominal: dict, names: list[str]) -> float:
     """The modal delta of a draw: least squares of its table-mode frequencies (Hz) against the
     nominal configuration's, with the measured U of ``names``."""
@@ -117,36 +82,36 @@ def summarise(rows, names, margins) -> list[list]:
 def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
     """Draw, claim ``spec.out``, run every task not stored yet; write montecarlo.csv, draws.csv and
     montecarlo_summary.csv. Raises Refused (or runs.SpecMismatch) before any run."""
-    from rig.analysis import modal_model, mode_uncertainty
+    from rig.analysis import mode_uncertainty
     from rig.model.configurations import random_configurations
 
-    executor = margins_thread = None
+    executor = None
     try:
         settings = runs.Settings(duration_s=spec.duration_s, seed=spec.seed, hardware_seed=spec.hardware_seed)
         prm, configs = load_inputs(spec.loops)
+        mode_uncertainty.max_hz(spec.loops.parameters)  # a bad [uncertainty] entry fails here, not after the runs
         draws = random_configurations(configs, prm, spec.samples, spec.draw_seed)
         executor = open_executor(spec.workers, spec.scheduler)
+        # The margin sweeps' survey and each sweep are tasks ahead of the runs on a local cluster
+        # (designs.PRIORITY, below the designs), here otherwise: one worker surveys and sweeps
+        # before the runs, as one core would.
+        submit = executor.submit if executor.local else submit_here
         targets, store = [configs[0]] + draws, runs.Store(spec.out)  # the nominal article for the reference frequencies and norms
         submitter = Submitter(executor, store, targets, [spec.signal], settings, prm, modal_frequencies=True)
-        loops = prepare_loops(spec.loops, ready=submitter)
+        surveyed = submit(designs.uncertainty, spec.loops.parameters, spec.loops.configurations, priority=designs.PRIORITY - 1)
+        loops = prepare_loops(spec.loops, ready=submitter, executor=executor)
+        swept = {n: submit(designs.margins, n, d, surveyed, priority=designs.PRIORITY - 2) for n, d in loops.designs.items()}
         todo = make_tasks(targets, [spec.signal], loops, settings, prm, modal_frequencies=True)
         runs.claim_folder(spec.out, manifest("montecarlo", loops, settings, prm, spec.loops.model_source, samples=spec.samples,
                                              draw_seed=spec.draw_seed, signal=spec.signal), "montecarlo")
         save_loops(loops, spec.out)
-        surveyed = mode_uncertainty.survey(spec.loops.parameters, spec.loops.configurations)
-        U = mode_uncertainty.rig_U(surveyed, mode_uncertainty.max_hz(spec.loops.parameters))
-        full = modal_model.rig_model(surveyed[0].article, surveyed[0].modes)  # the nominal article, built once
-        margins_thread = Margins(loops.designs, full, U)
-        if executor.client is None:
-            margins_thread.run()  # one worker: here, before the runs, as one core would
-        else:
-            margins_thread.start()  # this process is idle while the cluster runs: the sweeps go meanwhile
         summaries, counts = run_all(todo, store, executor, "montecarlo", submitted=submitter)
         counts["start_s"] = executor.start_s
-        margins = margins_thread.result()
+        margins = {n: f.result() for n, f in swept.items()}
     finally:
         if executor is not None:
             executor.close()
+    counts["workers_cpu_s"] = executor.workers_cpu_s
 
     names = loops.names
     by = {(s["spec"]["configuration"]["id"], s["spec"]["loop"]): s for s in summaries}

@@ -21,6 +21,7 @@ file system.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import time
@@ -82,7 +83,9 @@ def controller_arrays(controller) -> dict:
             "dt": float(controller.dt), "name": controller.name, "output_unit": controller.output_unit}
 
 
+@functools.cache
 def rig_version() -> str:
+    """The installed rig's version (read once per process: every run's specification holds it)."""
     import importlib.metadata as md
 
     try:
@@ -194,11 +197,20 @@ def controller_for(arrays: dict | None):
 
 
 def warm() -> None:
-    """Import what a run needs (a worker's first task then starts simulating at once)."""
+    """Import what a run needs (a worker's first task then starts simulating at once), and empty
+    the caches a forked worker inherits (``executor.start_method``): a worker builds its own
+    articles and parts, as a spawned one does, whatever this process built before."""
     import importlib
 
     for module in ("rig.model.build", "rig.experiment.loop", "rig.analysis.disturbance_gain"):
         importlib.import_module(module)
+    from rig.model import geometry
+
+    _ARTICLES.clear()
+    _CONTROLLERS.clear()
+    for part in vars(geometry).values():
+        if callable(getattr(part, "cache_clear", None)):
+            part.cache_clear()
 
 
 def table_frequencies(article) -> dict[str, float]:

@@ -204,7 +204,22 @@ def test_dask_cluster_gives_identical_tables(serial, tmp_path):
     finally:
         client.close()
         cluster.close()
+    _same_results(out, serial)
+
+
+def _same_results(out, serial):
+    """The same table, controller files and run keys as the serial campaign's."""
     assert (out / "hinf_norms.csv").read_text() == (serial / "hinf_norms.csv").read_text()
+    assert (out / "controllers" / "LQGF.npz").read_bytes() == (serial / "controllers" / "LQGF.npz").read_bytes()
+    assert sorted(p.name for p in (out / "runs").glob("*.json")) == sorted(p.name for p in (serial / "runs").glob("*.json"))
+
+
+def test_a_local_cluster_designs_on_its_workers_with_identical_results(serial, tmp_path):
+    """Two local workers (--workers 2): the design model and the design are tasks on the workers,
+    ahead of the open loop's run; the controller file, run keys and table are the serial ones."""
+    out = tmp_path / "local"
+    assert cli.main(["campaign", "--out", str(out), "--workers", "2"] + SMALL) == 0
+    _same_results(out, serial)
 
 
 def test_a_lost_worker_costs_time_not_results(serial, tmp_path):
@@ -370,12 +385,14 @@ def test_montecarlo_reports_distributions_and_margins(mc_serial):
 
 
 def test_montecarlo_on_a_cluster_gives_identical_tables(mc_serial, tmp_path):
-    """Two workers: the open loop's runs start while the controller is designed, the margins are
-    swept while the runs go; the tables are those of one worker."""
+    """Two workers: the design, the uncertainty survey and the margin sweep are tasks on the
+    workers ahead of the runs (the open loop's runs start meanwhile); the tables are those of one
+    worker."""
     out = tmp_path / "mc2"
     assert cli.main(MC_SMALL + ["--out", str(out), "--workers", "2"]) == 0
     for name in ("montecarlo.csv", "montecarlo_summary.csv", "draws.csv"):
         assert (out / name).read_text() == (mc_serial / name).read_text(), name
+    assert (out / "controllers" / "LQGF.npz").read_bytes() == (mc_serial / "controllers" / "LQGF.npz").read_bytes()
     assert sorted(p.name for p in (out / "runs").glob("*.json")) == sorted(p.name for p in (mc_serial / "runs").glob("*.json"))
 
 

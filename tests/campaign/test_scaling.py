@@ -4,8 +4,8 @@ Monte Carlo on a cluster, and the cluster simulation."""
 import numpy as np
 import pytest
 
-from rig.campaign import driver, runs, scaling
-from rig.campaign.executor import Executor, local_cluster
+from rig.campaign import designs, driver, runs, scaling
+from rig.campaign.executor import Executor, local_cluster, submit_here
 from rig.model import configurations, geometry, params
 from rig.model.build import build_article
 
@@ -86,6 +86,50 @@ def test_loops_are_announced_as_they_are_made():
     loops = driver.prepare_loops(driver.LoopRequest(["LQGF"]), progress=False, ready=lambda n, c: seen.append((n, c)))
     assert [n for n, _ in seen] == ["OL", "LQGF"] and seen[0][1] is None and seen[1][1] is loops.loops[1][1]
     assert loops.full is not None and set(loops.design_s) == {"LQGF"}
+
+
+def _fails(x):
+    raise ValueError(f"bad {x}")
+
+
+def test_a_task_here_raises_where_a_future_would():
+    done = submit_here(_twice, 4)
+    assert submit_here(_twice, done).result() == 16  # a task's result as another's argument, as on a cluster
+    bad = submit_here(_fails, 1)
+    with pytest.raises(ValueError, match="bad 1"):
+        bad.result()
+    with pytest.raises(ValueError, match="bad 1"):
+        submit_here(_twice, bad).result()
+
+
+def test_designs_and_sweeps_on_workers_are_those_of_this_process(prm):
+    """The design model, the designs and the Monte Carlo's uncertainty and margin sweeps as tasks on
+    a local cluster (forked workers, one BLAS thread each, as here): the same bits. A forked worker
+    starts with empty caches, whatever this process built."""
+    request = driver.LoopRequest(["LQGF", "InvSens"])
+    here = driver.prepare_loops(request, progress=False)
+    surveyed = designs.uncertainty(None, None)
+    swept = {n: designs.margins(n, d, surveyed) for n, d in here.designs.items()}
+    runs.article_for(prm, configurations.load_all(prm)[1])  # in this process's cache before the fork
+    assert runs._ARTICLES
+    with Executor(2, warm=runs.warm) as ex:
+        assert ex.local
+        for f in ex._warming:
+            f.result()
+        assert set(ex.client.run(lambda: len(runs._ARTICLES)).values()) == {0}
+        there = driver.prepare_loops(request, progress=False, executor=ex)
+        surveyed_f = ex.submit(designs.uncertainty, None, None, priority=designs.PRIORITY)
+        swept_there = {n: ex.submit(designs.margins, n, d, surveyed_f).result() for n, d in there.designs.items()}
+        U, full = surveyed_f.result()
+    assert there.names == here.names == ["OL", "LQGF", "InvSens"]
+    for (n, a), (_, b) in zip(here.loops[1:], there.loops[1:]):
+        for m in "ABCD":
+            assert np.array_equal(getattr(a, m), getattr(b, m)), (n, m)
+        assert runs.digest(runs.controller_arrays(a)) == runs.digest(runs.controller_arrays(b))
+    assert all(np.array_equal(getattr(here.full, k), getattr(there.full, k)) for k in ("frequencies_hz", "damping_matrix", "v_in", "v_out"))
+    assert U == surveyed[0] and np.array_equal(full.frequencies_hz, surveyed[1].frequencies_hz)
+    assert swept_there == swept
+    assert set(there.design_s) == {"LQGF", "InvSens"} and all(t > 0 for t in there.design_s.values())
 
 
 def test_controllers_are_rebuilt_once_per_process():
