@@ -67,6 +67,10 @@ def _timed(fn, spec):
     return time.perf_counter() - t, result
 
 
+def _design(loops) -> float:
+    return loops.model_s + sum(loops.design_s.values())
+
+
 def _cpu(counts: dict) -> str:
     w = counts.get("workers_cpu_s")
     return f"{counts['client_cpu_s']:.1f} | {'-' if w is None else f'{w:.1f}'}"
@@ -76,15 +80,16 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.simulate_from is not None:
         try:
-            run_s, design, names = folder_costs(args.simulate_from)
+            run_s, design, names, model_s = folder_costs(args.simulate_from)
         except ValueError as exc:
             print(f"ironbird bench-campaign: {exc}", file=sys.stderr)
             return 2
-        one = simulate(run_s, design, 1).wall_s
+        one = simulate(run_s, design, 1, model_s=model_s).wall_s
         print(f"SIMULATED, not measured (rig.campaign.scaling): {len(run_s)} stored runs of {args.simulate_from} "
               f"({sum(c for _, c in run_s):.1f} s, longest {max(c for _, c in run_s):.1f} s), designs timed here "
-              f"({', '.join(f'{n} {d:.1f} s' for n, d in zip(names[1:], design))}), cluster start 1.5 s, 50 ms to store a run:")
-        _simulated_table([(w, simulate(run_s, design, w, startup_s=1.5, store_s=0.05)) for w in args.simulate or [1, 2]], one,
+              f"(design model {model_s:.1f} s, {', '.join(f'{n} {d:.1f} s' for n, d in zip(names[1:], design))}), cluster start 1.5 s, "
+              "50 ms to store a run:")
+        _simulated_table([(w, simulate(run_s, design, w, startup_s=1.5, store_s=0.05, model_s=model_s)) for w in args.simulate or [1, 2]], one,
                          "simulated 1 worker")
         return 0
     if args.parameters is not None and not args.parameters.is_file():
@@ -116,12 +121,12 @@ def main(argv: list[str] | None = None) -> int:
     wall1 = results[1][0]
     for w, (wall, result) in results.items():
         where = " (in process)" if w == 1 else " (local Dask cluster)"
-        print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {sum(result.loops.design_s.values()):.1f} | "
+        print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {_design(result.loops):.1f} | "
               f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x | {_cpu(result.counts)} |")
     if mc is not None:
         wall, result = mc
         print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers | {wall:.1f} | "
-              f"{sum(result.loops.design_s.values()):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
+              f"{_design(result.loops):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
     print(f"\ntables from {', '.join(map(str, results))} workers identical: {same}")
     print("(wall times include controller design and, for the cluster, starting its worker processes; CPU: user + system "
           "time of this process and of the cluster's workers, which the machine's load does not move much)")
@@ -136,11 +141,12 @@ def _print_simulated(results, sizes) -> None:
     names = r1.loops.names
     run_s = [(names.index(s["spec"]["loop"]), s["wall_s"]) for s in r1.summaries]
     design = [r1.loops.design_s.get(n, 0.0) for n in names[1:]]
+    model_s = r1.loops.model_s
     start = max((r.counts["start_s"] for w, (_, r) in results.items() if w > 1), default=0.0)
     store = r1.counts["store_s"] / max(1, r1.counts["ran"])
     print(f"\nSIMULATED, not measured (rig.campaign.scaling): the 1-worker run's costs ({sum(c for _, c in run_s):.1f} s of runs, "
-          f"{sum(design):.1f} s of design, {store * 1000:.0f} ms to store a run) on W workers, cluster start {start:.1f} s:")
-    _simulated_table([(w, simulate(run_s, design, w, startup_s=start, store_s=store)) for w in sizes], wall1, "1 worker measured")
+          f"{model_s + sum(design):.1f} s of design, {store * 1000:.0f} ms to store a run) on W workers, cluster start {start:.1f} s:")
+    _simulated_table([(w, simulate(run_s, design, w, startup_s=start, store_s=store, model_s=model_s)) for w in sizes], wall1, "1 worker measured")
 
 
 def _simulated_table(rows, reference_s: float, reference: str) -> None:

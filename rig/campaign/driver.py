@@ -43,7 +43,8 @@ class Loops:
     failed: list[str] = field(default_factory=list)
     designs: dict = field(default_factory=dict)
     full: object = None  # the rig's full model of the nominal configuration, when a design built it
-    design_s: dict = field(default_factory=dict)  # wall time (s) of each design, the design model's build in the first
+    design_s: dict = field(default_factory=dict)  # wall time (s) of each design
+    model_s: float = 0.0  # wall time (s) of the design model's build (before any design)
 
     @property
     def names(self) -> list[str]:
@@ -80,10 +81,10 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
                   executor: tasks.Executor | None = None) -> Loops:
     """The open loop, the controller files (refused at once when bad), then the suite's designs
     (a failed design is left out with its cause), ``ready`` called with each loop as soon as it
-    is made (a campaign starts its runs meanwhile). On a local cluster (``executor.local``) the
-    design model and each design are tasks submitted first, ahead of every run
-    (``designs.PRIORITY``; the designs in parallel once the model is built); otherwise they run
-    here (a remote cluster's workers may not see the request's files). Nothing is written (``save_loops`` does, once the folder is claimed)."""
+    is made (a campaign starts its runs meanwhile). On a cluster the design model and each design
+    are tasks submitted first, ahead of every run (``designs.PRIORITY``; the designs in parallel
+    once the model is built), where its workers see the request's files (``on_workers``);
+    otherwise they run here. Nothing is written (``save_loops`` does, once the folder is claimed)."""
     from tqdm import tqdm
 
     from rig.controllers import suite
@@ -91,7 +92,7 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
     from rig.experiment import DiscreteController, RigInputError, check_controller
 
     ready = ready or (lambda name, c: None)
-    submit = executor.submit if executor is not None and executor.local else tasks.submit_here
+    submit = executor.submit if on_workers(executor, request) else tasks.submit_here
     items = list(suite.NAMES) if request.controllers is None else request.controllers
     loops: list[tuple[str, object]] = [(runs.OPEN_LOOP, None)]
     for item in (i for i in items if i.endswith(".npz")):  # files first: a bad one is refused before designing
@@ -108,16 +109,14 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
         made_f = [submit(designs.design, n, built, priority=designs.PRIORITY + len(names) - k) for k, n in enumerate(names)]
     for name, c in loops:
         ready(name, c)
-    failed, made_designs, full, took = [], {}, None, {}
+    failed, made_designs, full, took, model_s = [], {}, None, {}, 0.0
     if names:
         try:
             _, full, model_s = built.result()
         except (ModelError, ValueError, OSError) as exc:
             raise Refused(f"--model-source {request.model_source}: {exc}") from None
-        for k, (name, future) in enumerate(tqdm(list(zip(names, made_f)), desc="designs", unit="controller", leave=False,
-                                                disable=not progress)):
-            made, causes, seconds = future.result()
-            took[name] = seconds + (model_s if k == 0 else 0.0)  # the design model's build counted in the first
+        for name, future in tqdm(list(zip(names, made_f)), desc="designs", unit="controller", leave=False, disable=not progress):
+            made, causes, took[name] = future.result()
             if name in causes:
                 cause = causes[name]
                 failed.append(cause if cause.startswith(name) else f"{name}: {cause}")
@@ -129,7 +128,16 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
     dup = sorted({n for n in seen if seen.count(n) > 1})
     if dup:
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
-    return Loops(loops, failed, made_designs, full, took)
+    return Loops(loops, failed, made_designs, full, took, model_s)
+
+
+def on_workers(executor: tasks.Executor | None, request: LoopRequest) -> bool:
+    """Whether the serial work (designs, the Monte Carlo's sweeps) goes to the cluster: a cluster
+    whose workers see this machine's files (a local one), or any cluster when the request names
+    no file (the installed package's model and configurations, as the runs use)."""
+    if executor is None or executor.client is None:
+        return False
+    return executor.local or (request.identified is None and request.parameters is None and request.configurations is None)
 
 
 def save_loops(loops: Loops, out: Path) -> None:

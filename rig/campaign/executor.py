@@ -75,7 +75,9 @@ def local_cluster(workers: int):
     import dask
     from dask.distributed import Client, LocalCluster
 
-    with dask.config.set({"distributed.worker.multiprocessing-method": start_method()}):
+    # No statistical profiler on the workers: it samples each task's stack every 10 ms for a
+    # dashboard a campaign does not open (half of an idle worker's CPU, README Scaling).
+    with dask.config.set({"distributed.worker.multiprocessing-method": start_method(), "distributed.worker.profile.enabled": False}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, silence_logs=logging.ERROR)
     return cluster, Client(cluster, set_as_default=False)

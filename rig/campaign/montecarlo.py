@@ -13,8 +13,8 @@ import numpy as np
 
 from rig.analysis.disturbance_gain import BANDS_HZ
 from rig.campaign import designs, runs
-from rig.campaign.driver import (Execution, Loops, Submitter, load_inputs, make_tasks, manifest, open_executor, prepare_loops,
-                                 run_all, save_loops)
+from rig.campaign.driver import (Execution, Loops, Submitter, load_inputs, make_tasks, manifest, on_workers, open_executor,
+                                 prepare_loops, run_all, save_loops)
 from rig.campaign.executor import submit_here
 from rig.tables import write_csv
 
@@ -92,10 +92,10 @@ def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
         mode_uncertainty.max_hz(spec.loops.parameters)  # a bad [uncertainty] entry fails here, not after the runs
         draws = random_configurations(configs, prm, spec.samples, spec.draw_seed)
         executor = open_executor(spec.workers, spec.scheduler)
-        # The margin sweeps' survey and each sweep are tasks ahead of the runs on a local cluster
-        # (designs.PRIORITY, below the designs), here otherwise: one worker surveys and sweeps
-        # before the runs, as one core would.
-        submit = executor.submit if executor.local else submit_here
+        # The margin sweeps' survey and each sweep are tasks ahead of the runs on a cluster
+        # (designs.PRIORITY, below the designs; driver.on_workers), here otherwise: one worker
+        # surveys and sweeps before the runs, as one core would.
+        submit = executor.submit if on_workers(executor, spec.loops) else submit_here
         targets, store = [configs[0]] + draws, runs.Store(spec.out)  # the nominal article for the reference frequencies and norms
         submitter = Submitter(executor, store, targets, [spec.signal], settings, prm, modal_frequencies=True)
         surveyed = submit(designs.uncertainty, spec.loops.parameters, spec.loops.configurations, priority=designs.PRIORITY - 1)

@@ -1,14 +1,15 @@
 """What a larger cluster would give a campaign: a list-scheduling simulation from measured costs.
 
-Not a measurement. The model: the client designs the loops one after the other (``design_s``, one
-per loop, in order), each loop's runs become ready when its design is done (the open loop's at
-once), and ``workers`` single-threaded workers take the ready runs in submission order, each run
-taking the wall time it took on one worker (``run_s``). Added: the cluster's start-up beyond the
-design (``startup_s``, where the design does not hide it) and the client's storing of each result
-(``store_s`` per run, serial, overlapped with the runs but bounding them from below). It assumes
-one core per worker, no contention for memory or the network, and per-run costs that do not
-change with the cluster's size; it says what the campaign's structure allows, not what a
-machine gives.
+Not a measurement. The model: the design model (``model_s``) and then each loop's design
+(``design_s``, one per loop, in parallel once the model is built) are tasks the workers take
+before any run (``rig.campaign.designs.PRIORITY``); each loop's runs become ready when its
+design is done (the open loop's at once), and ``workers`` single-threaded workers take the ready
+tasks, the designs first, then the runs in submission order, each run taking the wall time it
+took on one worker (``run_s``). Added: the cluster's start-up (``startup_s``, before a worker
+takes anything) and the client's storing of each result (``store_s`` per run, serial, overlapped
+with the runs but bounding them from below). It assumes one core per worker, no contention for
+memory or the network, and per-run costs that do not change with the cluster's size; it says
+what the campaign's structure allows, not what a machine gives.
 """
 
 from __future__ import annotations
@@ -27,29 +28,41 @@ class Simulated:
 
 
 def simulate(run_s: list[tuple[int, float]], design_s: list[float], workers: int, startup_s: float = 0.0,
-             store_s: float = 0.0) -> Simulated:
+             store_s: float = 0.0, model_s: float = 0.0) -> Simulated:
     """Wall time (s) of the campaign on ``workers``. ``run_s``: (loop index, wall s) per run in
     submission order, loop 0 the open loop (ready at once); ``design_s``: the design time (s) of
-    loops 1.. (loop k ready at sum(design_s[:k]))."""
+    loops 1.., each ready when the design model (``model_s``) is built."""
     if workers < 1:
         raise ValueError(f"workers {workers!r}: expected at least 1")
-    ready_at = [0.0]
-    for d in design_s:
-        ready_at.append(ready_at[-1] + d)
     start = max(startup_s, 0.0)
-    order = sorted(range(len(run_s)), key=lambda i: (ready_at[run_s[i][0]], i))  # ready first, then submitted first
     free = [start] * workers
     heapq.heapify(free)
-    end = start
-    for i in order:
-        loop, cost = run_s[i]
-        t = max(heapq.heappop(free), ready_at[loop])
-        heapq.heappush(free, t + cost)
-        end = max(end, t + cost)
+    model_end = start + model_s if design_s else start
+    if design_s:
+        heapq.heapreplace(free, model_end)  # the design model on the first worker
+    designs, ready_at = list(range(1, len(design_s) + 1)), {0: 0.0}
+    left, end = list(range(len(run_s))), start  # runs in submission order
+    while designs or left:
+        t = heapq.heappop(free)
+        if designs and t >= model_end:  # a design is taken before any run
+            k = designs.pop(0)
+            ready_at[k] = t + design_s[k - 1]
+            heapq.heappush(free, ready_at[k])
+            continue
+        i = next((i for i in left if ready_at.get(run_s[i][0], float("inf")) <= t), None)
+        if i is not None:
+            left.remove(i)
+            heapq.heappush(free, t + run_s[i][1])
+            end = max(end, t + run_s[i][1])
+            continue
+        # Nothing ready: this worker waits for the model, or for a design in progress.
+        later = ([model_end] if designs else []) + [ready_at[run_s[i][0]] for i in left if run_s[i][0] in ready_at]
+        heapq.heappush(free, min(x for x in later if x > t))
+    ready = [ready_at[k] for k in range(len(design_s) + 1)]
     storing = start + store_s * len(run_s)
     # What bounds it: from loop k's design on, the runs of loops k.. remain (k = 0: all of them).
-    later = [[c for j, c in run_s if j >= k] for k in range(len(ready_at))]
-    lower = [max(start, ready_at[k]) + max(sum(c) / workers, max(c)) if c else 0.0 for k, c in enumerate(later)]
+    remaining = [[c for j, c in run_s if j >= k] for k in range(len(ready))]
+    lower = [max(start, ready[k]) + max(sum(c) / workers, max(c)) if c else 0.0 for k, c in enumerate(remaining)]
     bound = "store" if storing >= end else ("design" if int(np.argmax(lower)) > 0 else "runs")
     return Simulated(workers, max(end, storing), bound)
 
@@ -59,9 +72,10 @@ def amdahl(serial_s: float, parallel_s: float, workers: int) -> float:
     return serial_s + parallel_s / workers
 
 
-def folder_costs(folder) -> tuple[list[tuple[int, float]], list[float], list[str]]:
-    """(run_s, design_s, loop names) of a campaign folder: each stored run's wall time (s, as it
-    ran there) and the suite's designs of its loops, designed again here and timed (s)."""
+def folder_costs(folder) -> tuple[list[tuple[int, float]], list[float], list[str], float]:
+    """(run_s, design_s, loop names, model_s) of a campaign folder: each stored run's wall time
+    (s, as it ran there) and the suite's designs of its loops and their design model, made again
+    here and timed (s)."""
     import json
     from pathlib import Path
 
@@ -82,4 +96,4 @@ def folder_costs(folder) -> tuple[list[tuple[int, float]], list[float], list[str
     if not summaries:
         raise ValueError(f"--simulate-from {folder}: no stored runs under runs/")
     run_s = [(names.index(s["spec"]["loop"]), float(s["wall_s"])) for s in summaries]
-    return run_s, [loops.design_s.get(n, 0.0) for n in names[1:]], names
+    return run_s, [loops.design_s.get(n, 0.0) for n in names[1:]], names, loops.model_s

@@ -17,6 +17,7 @@ complete (``rig.io.atomic_path``), so an interrupted run leaves no file that loo
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
@@ -31,7 +32,14 @@ FORMAT_VERSION = 1
 
 
 def software_versions() -> dict[str, str]:
-    """Versions of what produced a run: mujoco, numpy, scipy, h5py, the rig (and its git commit)."""
+    """Versions of what produced a run: mujoco, numpy, scipy, h5py, the rig (and its git commit),
+    found once per process (the code that runs is the code imported; a campaign's client stores
+    every run and asked git twice per run)."""
+    return dict(_software_versions())
+
+
+@functools.cache
+def _software_versions() -> dict[str, str]:
     import importlib.metadata as md
     import subprocess
 

@@ -143,12 +143,16 @@ def test_controllers_are_rebuilt_once_per_process():
 def test_the_simulated_cluster_schedules_the_runs():
     run_s = [(0, 1.0)] * 4 + [(1, 2.0)] * 4  # open loop ready at once, loop 1 after its 3 s design
     one = scaling.simulate(run_s, [3.0], 1)
-    assert one.wall_s == pytest.approx(12.0) and one.bound == "runs"  # 4 x 1 s, then 4 x 2 s from 4 s
+    assert one.wall_s == pytest.approx(15.0) and one.bound == "runs"  # the design, 4 x 1 s, then 4 x 2 s
     two = scaling.simulate(run_s, [3.0], 2)
-    assert two.wall_s == pytest.approx(3.0 + 4.0)  # open loop done by 2 s; loop 1 from 3 s, two at a time
+    assert two.wall_s == pytest.approx(3.0 + 1.0 + 4.0)  # one worker designs while the other runs the open loop
     assert two.bound == "design"
     many = scaling.simulate(run_s, [3.0], 64, startup_s=0.5)
-    assert many.wall_s == pytest.approx(5.0) and many.bound == "design"  # the design's 3 s and one run
+    assert many.wall_s == pytest.approx(5.5) and many.bound == "design"  # the start, the design and one run
+    modelled = scaling.simulate(run_s, [3.0, 3.0], 64, model_s=1.0)
+    assert modelled.wall_s == pytest.approx(1.0 + 3.0 + 2.0)  # the designs in parallel after the model
+    waits = scaling.simulate([(1, 2.0)] * 2, [3.0], 2, model_s=1.0)
+    assert waits.wall_s == pytest.approx(1.0 + 3.0 + 2.0)  # the second worker waits for the model, then the design
     stored = scaling.simulate(run_s, [0.0], 64, store_s=1.0)
     assert stored.wall_s == pytest.approx(8.0) and stored.bound == "store"
     assert scaling.amdahl(2.0, 8.0, 4) == pytest.approx(4.0)
