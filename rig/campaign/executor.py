@@ -60,24 +60,44 @@ def connect(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
         raise SchedulerError(f"Dask scheduler {address} not reachable within {timeout_s:g} s: {exc}") from None
 
 
+# What a worker imports before its first task; the fork server imports them once for all workers.
+PRELOAD = ("distributed", "numpy", "scipy", "mujoco", "rig.campaign.runs", "rig.model.build", "rig.experiment.loop",
+           "rig.analysis.disturbance_gain", "rig.controllers.suite")
+
+
 def start_method() -> str:
-    """How a local worker process starts: forked from this process where the platform can (it
-    inherits the imports made here, numpy, MuJoCo and the rig, instead of a fresh interpreter
-    importing them again: measured in the README, Scaling), else spawned (Dask's default). A
-    worker the nanny restarts later (after a lost one) is spawned."""
+    """How a local worker process starts: forked from a fork server where the platform has one
+    (a fresh single-threaded process that imports ``PRELOAD`` once, then forks each worker with
+    those imports made: measured in the README, Scaling), else spawned (Dask's default, each
+    worker importing everything again). Not forked from this process: its threads (Rerun's,
+    Dask's) would be missing in the child with their locks held (an identification recording
+    on forked workers hung)."""
     import multiprocessing
 
-    return "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return "spawn"
+    from distributed.utils import get_mp_context
+
+    with _config(multiprocessing_method="forkserver"):
+        get_mp_context()  # Dask sets its own preload list once; ours, set after, replaces it
+    multiprocessing.get_context("forkserver").set_forkserver_preload(list(PRELOAD))
+    return "forkserver"
+
+
+def _config(multiprocessing_method: str):
+    import dask
+
+    # No statistical profiler on the workers: it samples every task's stack every 10 ms for a
+    # dashboard a campaign does not open (half of an idle worker's CPU, README Scaling).
+    return dask.config.set({"distributed.worker.multiprocessing-method": multiprocessing_method,
+                            "distributed.worker.profile.enabled": False})
 
 
 def local_cluster(workers: int):
     """A LocalCluster of ``workers`` single-threaded processes on 127.0.0.1 and its Client."""
-    import dask
     from dask.distributed import Client, LocalCluster
 
-    # No statistical profiler on the workers: it samples each task's stack every 10 ms for a
-    # dashboard a campaign does not open (half of an idle worker's CPU, README Scaling).
-    with dask.config.set({"distributed.worker.multiprocessing-method": start_method(), "distributed.worker.profile.enabled": False}):
+    with _config(start_method()):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, silence_logs=logging.ERROR)
     return cluster, Client(cluster, set_as_default=False)

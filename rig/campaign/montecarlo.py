@@ -101,6 +101,8 @@ def run_montecarlo(spec: MonteCarloSpec) -> MonteCarloResult:
         surveyed = submit(designs.uncertainty, spec.loops.parameters, spec.loops.configurations, priority=designs.PRIORITY - 1)
         loops = prepare_loops(spec.loops, ready=submitter, executor=executor)
         swept = {n: submit(designs.margins, n, d, surveyed, priority=designs.PRIORITY - 2) for n, d in loops.designs.items()}
+        if submit is submit_here:
+            surveyed.result()  # done here: a failed survey raises before any run
         todo = make_tasks(targets, [spec.signal], loops, settings, prm, modal_frequencies=True)
         runs.claim_folder(spec.out, manifest("montecarlo", loops, settings, prm, spec.loops.model_source, samples=spec.samples,
                                              draw_seed=spec.draw_seed, signal=spec.signal), "montecarlo")

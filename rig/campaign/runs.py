@@ -197,20 +197,11 @@ def controller_for(arrays: dict | None):
 
 
 def warm() -> None:
-    """Import what a run needs (a worker's first task then starts simulating at once), and empty
-    the caches a forked worker inherits (``executor.start_method``): a worker builds its own
-    articles and parts, as a spawned one does, whatever this process built before."""
+    """Import what a run needs (a worker's first task then starts simulating at once)."""
     import importlib
 
     for module in ("rig.model.build", "rig.experiment.loop", "rig.analysis.disturbance_gain"):
         importlib.import_module(module)
-    from rig.model import geometry
-
-    _ARTICLES.clear()
-    _CONTROLLERS.clear()
-    for part in vars(geometry).values():
-        if callable(getattr(part, "cache_clear", None)):
-            part.cache_clear()
 
 
 def table_frequencies(article) -> dict[str, float]:

@@ -104,13 +104,13 @@ def test_a_task_here_raises_where_a_future_would():
 
 def test_designs_and_sweeps_on_workers_are_those_of_this_process(prm):
     """The design model, the designs and the Monte Carlo's uncertainty and margin sweeps as tasks on
-    a local cluster (forked workers, one BLAS thread each, as here): the same bits. A forked worker
-    starts with empty caches, whatever this process built."""
+    a local cluster (workers forked from a fork server, one BLAS thread each, as here): the same
+    bits. A worker starts with empty caches, whatever this process built."""
     request = driver.LoopRequest(["LQGF", "InvSens"])
     here = driver.prepare_loops(request, progress=False)
     surveyed = designs.uncertainty(None, None)
     swept = {n: designs.margins(n, d, surveyed) for n, d in here.designs.items()}
-    runs.article_for(prm, configurations.load_all(prm)[1])  # in this process's cache before the fork
+    runs.article_for(prm, configurations.load_all(prm)[1])  # in this process's cache before the cluster starts
     assert runs._ARTICLES
     with Executor(2, warm=runs.warm) as ex:
         assert ex.local
