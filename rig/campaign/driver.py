@@ -12,6 +12,7 @@ from typing import Callable
 
 from tqdm import tqdm
 
+from rig.campaign import designs
 from rig.campaign import executor as tasks
 from rig.campaign import runs
 from rig.model import configurations, params
@@ -42,7 +43,8 @@ class Loops:
     failed: list[str] = field(default_factory=list)
     designs: dict = field(default_factory=dict)
     full: object = None  # the rig's full model of the nominal configuration, when a design built it
-    design_s: dict = field(default_factory=dict)  # wall time (s) of each design, the design model's build in the first
+    design_s: dict = field(default_factory=dict)  # wall time (s) of each design
+    model_s: float = 0.0  # wall time (s) of the design model's build (before any design)
 
     @property
     def names(self) -> list[str]:
@@ -75,18 +77,22 @@ def load_inputs(request: LoopRequest):
 LoopReady = Callable[[str, object], None]  # (name, DiscreteController or None): a loop is ready to run
 
 
-def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady | None = None) -> Loops:
+def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady | None = None,
+                  executor: tasks.Executor | None = None) -> Loops:
     """The open loop, the controller files (refused at once when bad), then the suite's designs
     (a failed design is left out with its cause), ``ready`` called with each loop as soon as it
-    is made (a campaign starts its runs meanwhile). Nothing is written (``save_loops`` does, once
-    the folder is claimed)."""
+    is made (a campaign starts its runs meanwhile). On a cluster the design model and each design
+    are tasks submitted first, ahead of every run (``designs.PRIORITY``; the designs in parallel
+    once the model is built), where its workers see the request's files (``on_workers``);
+    otherwise they run here. Nothing is written (``save_loops`` does, once the folder is claimed)."""
     from tqdm import tqdm
 
     from rig.controllers import suite
-    from rig.controllers.sources import ModelError, design_models
+    from rig.controllers.sources import ModelError
     from rig.experiment import DiscreteController, RigInputError, check_controller
 
     ready = ready or (lambda name, c: None)
+    submit = executor.submit if on_workers(executor, request) else tasks.submit_here
     items = list(suite.NAMES) if request.controllers is None else request.controllers
     loops: list[tuple[str, object]] = [(runs.OPEN_LOOP, None)]
     for item in (i for i in items if i.endswith(".npz")):  # files first: a bad one is refused before designing
@@ -96,30 +102,42 @@ def prepare_loops(request: LoopRequest, progress: bool = True, ready: LoopReady 
         except (RigInputError, ValueError) as exc:
             raise Refused(f"--controllers: {exc}") from None
         loops.append((c.name, c))
+    names = [i for i in items if not i.endswith(".npz")]
+    if names:
+        built = submit(designs.design_model, request.model_source, request.identified, request.parameters,
+                       request.configurations, priority=designs.PRIORITY + len(names) + 1)
+        made_f = [submit(designs.design, n, built, priority=designs.PRIORITY + len(names) - k) for k, n in enumerate(names)]
     for name, c in loops:
         ready(name, c)
-    failed, designs, names, full, took = [], {}, [i for i in items if not i.endswith(".npz")], None, {}
+    failed, made_designs, full, took, model_s = [], {}, None, {}, 0.0
     if names:
-        t = time.perf_counter()
         try:
-            model, full, _ = design_models(request.model_source, request.identified, request.parameters, request.configurations)
+            _, full, model_s = built.result()
         except (ModelError, ValueError, OSError) as exc:
             raise Refused(f"--model-source {request.model_source}: {exc}") from None
-        for name in tqdm(names, desc="designs", unit="controller", leave=False, disable=not progress):
-            made, causes = suite.design_all([name], model)
-            took[name], t = time.perf_counter() - t, time.perf_counter()
+        for name, future in tqdm(list(zip(names, made_f)), desc="designs", unit="controller", leave=False, disable=not progress):
+            made, causes, took[name] = future.result()
             if name in causes:
                 cause = causes[name]
                 failed.append(cause if cause.startswith(name) else f"{name}: {cause}")
                 continue
-            designs[name] = made[name]
+            made_designs[name] = made[name]
             loops.append((name, made[name].discrete()))
             ready(*loops[-1])
     seen = [n for n, _ in loops]
     dup = sorted({n for n in seen if seen.count(n) > 1})
     if dup:
         raise Refused(f"--controllers: two loops are named {', '.join(dup)} (a file's stored name clashes); rename one")
-    return Loops(loops, failed, designs, full, took)
+    return Loops(loops, failed, made_designs, full, took, model_s)
+
+
+def on_workers(executor: tasks.Executor | None, request: LoopRequest) -> bool:
+    """Whether the serial work (designs, the Monte Carlo's sweeps) goes to the cluster: a cluster
+    whose workers see this machine's files (a local one), or any cluster when the request names
+    no file (the installed package's model and configurations, as the runs use)."""
+    if executor is None or executor.client is None:
+        return False
+    return executor.local or (request.identified is None and request.parameters is None and request.configurations is None)
 
 
 def save_loops(loops: Loops, out: Path) -> None:
@@ -262,7 +280,7 @@ def run_campaign(spec: CampaignSpec, recorder: Recorder | None = None) -> Campai
         executor = open_executor(spec.workers, spec.scheduler)
         targets, store = [configs[c] for c in spec.configs], runs.Store(spec.out)
         submitter = Submitter(executor, store, targets, spec.signals, settings, prm)
-        loops = prepare_loops(spec.loops, ready=submitter)
+        loops = prepare_loops(spec.loops, ready=submitter, executor=executor)
         todo = make_tasks(targets, spec.signals, loops, settings, prm)
         runs.claim_folder(spec.out, manifest("campaign", loops, settings, prm, spec.loops.model_source, configs=spec.configs,
                                              signals=spec.signals,
@@ -274,6 +292,7 @@ def run_campaign(spec: CampaignSpec, recorder: Recorder | None = None) -> Campai
     finally:
         if executor is not None:
             executor.close()
+    counts["workers_cpu_s"] = executor.workers_cpu_s
     where = f"Dask scheduler {spec.scheduler}" if spec.scheduler else f"{executor.workers} worker process(es)"
     return CampaignResult(spec, summaries, counts, loops, settings, prm, configs, where)
 

@@ -21,6 +21,7 @@ file system.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import time
@@ -82,7 +83,9 @@ def controller_arrays(controller) -> dict:
             "dt": float(controller.dt), "name": controller.name, "output_unit": controller.output_unit}
 
 
+@functools.cache
 def rig_version() -> str:
+    """The installed rig's version (read once per process: every run's specification holds it)."""
     import importlib.metadata as md
 
     try:

@@ -4,8 +4,8 @@ Monte Carlo on a cluster, and the cluster simulation."""
 import numpy as np
 import pytest
 
-from rig.campaign import driver, runs, scaling
-from rig.campaign.executor import Executor, local_cluster
+from rig.campaign import designs, driver, runs, scaling
+from rig.campaign.executor import Executor, local_cluster, submit_here
 from rig.model import configurations, geometry, params
 from rig.model.build import build_article
 
@@ -88,6 +88,50 @@ def test_loops_are_announced_as_they_are_made():
     assert loops.full is not None and set(loops.design_s) == {"LQGF"}
 
 
+def _fails(x):
+    raise ValueError(f"bad {x}")
+
+
+def test_a_task_here_raises_where_a_future_would():
+    done = submit_here(_twice, 4)
+    assert submit_here(_twice, done).result() == 16  # a task's result as another's argument, as on a cluster
+    bad = submit_here(_fails, 1)
+    with pytest.raises(ValueError, match="bad 1"):
+        bad.result()
+    with pytest.raises(ValueError, match="bad 1"):
+        submit_here(_twice, bad).result()
+
+
+def test_designs_and_sweeps_on_workers_are_those_of_this_process(prm):
+    """The design model, the designs and the Monte Carlo's uncertainty and margin sweeps as tasks on
+    a local cluster (workers forked from a fork server, one BLAS thread each, as here): the same
+    bits. A worker starts with empty caches, whatever this process built."""
+    request = driver.LoopRequest(["LQGF", "InvSens"])
+    here = driver.prepare_loops(request, progress=False)
+    surveyed = designs.uncertainty(None, None)
+    swept = {n: designs.margins(n, d, surveyed) for n, d in here.designs.items()}
+    runs.article_for(prm, configurations.load_all(prm)[1])  # in this process's cache before the cluster starts
+    assert runs._ARTICLES
+    with Executor(2, warm=runs.warm) as ex:
+        assert ex.local
+        for f in ex._warming:
+            f.result()
+        assert set(ex.client.run(lambda: len(runs._ARTICLES)).values()) == {0}
+        there = driver.prepare_loops(request, progress=False, executor=ex)
+        surveyed_f = ex.submit(designs.uncertainty, None, None, priority=designs.PRIORITY)
+        swept_there = {n: ex.submit(designs.margins, n, d, surveyed_f).result() for n, d in there.designs.items()}
+        U, full = surveyed_f.result()
+    assert there.names == here.names == ["OL", "LQGF", "InvSens"]
+    for (n, a), (_, b) in zip(here.loops[1:], there.loops[1:]):
+        for m in "ABCD":
+            assert np.array_equal(getattr(a, m), getattr(b, m)), (n, m)
+        assert runs.digest(runs.controller_arrays(a)) == runs.digest(runs.controller_arrays(b))
+    assert all(np.array_equal(getattr(here.full, k), getattr(there.full, k)) for k in ("frequencies_hz", "damping_matrix", "v_in", "v_out"))
+    assert U == surveyed[0] and np.array_equal(full.frequencies_hz, surveyed[1].frequencies_hz)
+    assert swept_there == swept
+    assert set(there.design_s) == {"LQGF", "InvSens"} and all(t > 0 for t in there.design_s.values())
+
+
 def test_controllers_are_rebuilt_once_per_process():
     c = driver.prepare_loops(driver.LoopRequest(["LQGF"]), progress=False).loops[1][1]
     arrays = runs.controller_arrays(c)
@@ -99,12 +143,16 @@ def test_controllers_are_rebuilt_once_per_process():
 def test_the_simulated_cluster_schedules_the_runs():
     run_s = [(0, 1.0)] * 4 + [(1, 2.0)] * 4  # open loop ready at once, loop 1 after its 3 s design
     one = scaling.simulate(run_s, [3.0], 1)
-    assert one.wall_s == pytest.approx(12.0) and one.bound == "runs"  # 4 x 1 s, then 4 x 2 s from 4 s
+    assert one.wall_s == pytest.approx(15.0) and one.bound == "runs"  # the design, 4 x 1 s, then 4 x 2 s
     two = scaling.simulate(run_s, [3.0], 2)
-    assert two.wall_s == pytest.approx(3.0 + 4.0)  # open loop done by 2 s; loop 1 from 3 s, two at a time
+    assert two.wall_s == pytest.approx(3.0 + 1.0 + 4.0)  # one worker designs while the other runs the open loop
     assert two.bound == "design"
     many = scaling.simulate(run_s, [3.0], 64, startup_s=0.5)
-    assert many.wall_s == pytest.approx(5.0) and many.bound == "design"  # the design's 3 s and one run
+    assert many.wall_s == pytest.approx(5.5) and many.bound == "design"  # the start, the design and one run
+    modelled = scaling.simulate(run_s, [3.0, 3.0], 64, model_s=1.0)
+    assert modelled.wall_s == pytest.approx(1.0 + 3.0 + 2.0)  # the designs in parallel after the model
+    waits = scaling.simulate([(1, 2.0)] * 2, [3.0], 2, model_s=1.0)
+    assert waits.wall_s == pytest.approx(1.0 + 3.0 + 2.0)  # the second worker waits for the model, then the design
     stored = scaling.simulate(run_s, [0.0], 64, store_s=1.0)
     assert stored.wall_s == pytest.approx(8.0) and stored.bound == "store"
     assert scaling.amdahl(2.0, 8.0, 4) == pytest.approx(4.0)
