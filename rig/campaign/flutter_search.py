@@ -152,8 +152,7 @@ class Series:
         identified on the way: running it again gives the same record (the runs are seeded), so the
         step goes to the geometric middle between the anchor and the nearest such speed, while
         that gap is wider than a final bracket; None when it is not."""
-        lo, hi = min(anchor, x), max(anchor, x)
-        lo, hi = round(lo, SPEED_DECIMALS), round(hi, SPEED_DECIMALS)  # speeds are run rounded
+        lo, hi = (round(v, SPEED_DECIMALS) for v in sorted((anchor, x)))  # speeds are run rounded
         between = [speed_of(p) for p in self.unknown() if lo < speed_of(p) <= hi]
         if not between:
             return x
