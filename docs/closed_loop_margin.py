@@ -33,7 +33,7 @@ def main(law: str, out: Path, draws: int = 20) -> None:
     a0 = rig.build_article(prm, setup.configuration(0))
     b0, _, f0 = setup.aeroelastic(a0)
     members = bag_set.Members(b0, surveyed[0].modes, f0, setup.density, setup.speeds, prm)
-    cl = fc.ClosedLoop.start([law], a0, b0, f0, members, setup.density, 30.0)
+    cl = fc.ClosedLoop.start([law], a0, b0, f0, members, setup.density, 30.0, setup.configs)
     ranges = sandbag_ranges(setup.configs)
 
     def save(stage):

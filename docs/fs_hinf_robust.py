@@ -1,9 +1,9 @@
-"""FS-Hinf (the design at the sandbag family's worst member) on the model, against FS-Hinf-nominal.
+"""FS-Hinf (robust on the frequency family and the bag set's vertices) on the model, against FS-Hinf-nominal.
 
     OMP_NUM_THREADS=1 python docs/fs_hinf_robust.py [V1,V2,...]
 
 The figures of README, Active flutter suppression, "FS-Hinf, robust over the family": at each
-speed (m/s) each law designed on configuration 0 (FS-Hinf at the family's worst member),
+speed (m/s) each law designed on configuration 0 (FS-Hinf by the worst-case iteration, its members tried),
 its gamma (1.2x the least), the largest growth rate (1/s) of the rig's sampled loop over the
 family delta in [0, 1] and on each configuration's own model; for FS-Hinf the real-parameter
 margin k (the loop stable for delta in [0.5 - 0.5 k, 0.5 + 0.5 k], scanned in steps of 0.1 up to
@@ -20,12 +20,14 @@ import numpy as np
 from slycot import ab13dd
 
 from rig.aero import robust_suppression as R, suppression as S
+from rig.model import configurations as cf, params as pm
 
 speeds = [float(v) for v in sys.argv[1].split(",")] if len(sys.argv) > 1 else [30.0, 31.24, 33.0, 35.7, 40.0, 44.0]
 rho, model = S.configuration_models()
 nominal = model(0)
 configs = {c: nominal if c == 0 else model(c) for c in range(7)}
 U = S.design_U()
+robust = R.design_set(pm.load(), cf.load_all(pm.load()), nominal, U)
 
 
 def hinf_norm(A, B, C):
@@ -60,8 +62,8 @@ for V in speeds:
     for name in ("FS-Hinf", "FS-Hinf-nominal"):
         try:
             if name == "FS-Hinf":
-                law, d = R.hinf_worst_case(nominal, V, rho, U)
-                gamma, fam, extra = d.gamma, d.growth, f"  design delta {d.delta:g}"
+                law, d = R.hinf_worst_case(nominal, V, rho, robust)
+                gamma, fam, extra = d.gamma, np.array(list(d.growth.values())), f"  designed on {' then '.join(d.tried)}"
             else:
                 law, gamma = S.hinf(nominal, V, rho, U)
                 fam, extra = R.family_growth(nominal, V, rho, law, U), ""

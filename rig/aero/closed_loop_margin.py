@@ -24,7 +24,7 @@ members a second compass start may pass through).
 
 Only laws designed on one model have a family margin in this sense (``LAWS``): FS-Hinf,
 FS-Hinf-nominal and FS-LQG-nominal are designed on configuration 0's model (FS-Hinf at its
-frequency family's worst member) whatever the sandbags, so a member is a plant the law does not
+frequency family and the bag set's vertices, ``rig.aero.robust_suppression``) whatever the sandbags, so a member is a plant the law does not
 know. FS-LQG is designed on the tested configuration's own model; over the set it would be the
 worst case of a law that knows each member exactly (a performance bound of the design rule, not
 robustness to the sandbags), and it is not offered here.
@@ -70,15 +70,16 @@ def loop_model(article, basis: ModalBasis, rfa: RogerRFA) -> emulation.Emulation
 
 
 class Schedule:
-    """speed (m/s) -> the ``name`` law designed there on ``nominal`` (``suppression.scheduled``),
-    cached, a design limit cached as the ``DesignLimitError`` it raised; ``designs`` counts syntheses."""
+    """speed (m/s) -> the ``name`` law designed there on ``nominal`` (``suppression.scheduled``; FS-Hinf
+    robust on ``design``, its ``robust_suppression.DesignSet``), cached, a design limit cached as the
+    ``DesignLimitError`` it raised; ``designs`` counts the speeds designed at."""
 
-    def __init__(self, name: str, nominal: emulation.EmulationModel, density: float, U=None):
+    def __init__(self, name: str, nominal: emulation.EmulationModel, density: float, U=None, design=None):
         if name not in LAWS:
             raise ClosedLoopMarginError(f"controller {name!r}: the closed-loop margin takes one of {', '.join(LAWS)} "
                                         "(laws designed on one model; FS-LQG is designed on each configuration's own)")
         self.name, self.density = name, float(density)
-        self._design = suppression.scheduled(name, nominal, nominal, density, U)
+        self._design = suppression.scheduled(name, nominal, nominal, density, U, design=design)
         self._laws: dict[float, object] = {}
         self.designs = 0
 

@@ -1,10 +1,20 @@
-"""FS-Hinf: the H-infinity suppression law designed at the sandbag family's worst member.
+"""FS-Hinf: the H-infinity suppression law designed robustly on the sandbag uncertainty.
 
-The family is the thesis's modal delta (``rig.aero.robust_flutter.perturbed``: each uncertain
-mode's frequency w_k (1 + U_k delta), K -> S K S, the damping ratios kept) with one repeated real
-delta over the range the U fit spans: ``rig.analysis.lft.uncertainty_coefficients`` defines
-delta = tau / tau_max, so the bare article is delta = 0 and the heaviest loading fitted delta = 1
-(bags only add mass: delta < 0 is no loading of the rig). ``FAMILY`` samples that range.
+The design set (``DesignSet``) has two parts, both on configuration 0's flutter modes:
+- the thesis's modal delta (``rig.aero.robust_flutter.perturbed``: each uncertain mode's frequency
+  w_k (1 + U_k delta), K -> S K S, the damping ratios kept) with one repeated real delta over the
+  range the U fit spans: ``rig.analysis.lft.uncertainty_coefficients`` defines delta = tau /
+  tau_max, so the bare article is delta = 0 and the heaviest loading fitted delta = 1 (bags only
+  add mass: delta < 0 is no loading of the rig). ``FAMILY`` samples that range;
+- the bag set's loaded vertices (``vertices``): the heaviest bag at each end of the span and chord
+  ranges, both wings alike (the ``bag-set`` rule's repeated structure, ``rig.aero.bag_set``), each
+  member's own M, C, K on the nominal modes. The bag set is the uncertainty the robust flutter
+  margin and the Monte Carlo assess (``[uncertainty] flutter_margin_U``), so a law robust on the
+  sandbags must be designed on it, not on the frequency family alone: the family's members are
+  mass-free frequency shifts, and none of them moves the mass aft as the set's corners do. Its
+  vertices are where the set's open loop is worst (the margin's search ends on one in both
+  structures, README); the 64 vertices of the independent structure would cost a model build
+  each on every design.
 
 Why not the small-gain (complex mu) guarantee the nominal design's delta channel aims at: the
 perturbation is a real stiffness change, and on a lightly damped mode that the ailerons barely
@@ -12,12 +22,13 @@ move a complex delta of size zeta_k / |U_k| already puts a pole on the unit circ
 frequency shift can (a stable isolated mode stays stable at any frequency): with the second
 bending modes left alone by the 3 Hz roll-off (there against spillover) the closed loop's spectral
 radius on the delta channels stays above 1 (the README's figures), a floor no D-scaling lowers,
-while the real family is stabilisable. With one real scalar the
-structured singular value is the destabilising delta itself, found exactly by evaluating the
-family: the law is designed on the member that grows fastest at the design speed (the open loop's
-worst case, ``worst_member``), the synthesis, weights and delta channel being ``suppression.hinf``'s,
-and offered only if the closed loop is stable at every member of ``FAMILY`` (``family_growth``):
-otherwise ``DesignLimitError``, as for a speed with no admissible controller.
+while the real set is stabilisable. The robust law is found by the worst-case iteration of
+robust design (alternating synthesis and worst-case analysis over a finite set of plants): the
+synthesis (``suppression.hinf``: its weights and delta channel) on the member whose open loop
+grows fastest at the design speed, then, while the closed loop grows at some member, again on
+the member whose closed loop grows fastest, at most ``MAX_DESIGNS`` syntheses, never twice on
+one member; the law is offered only if the closed loop decays at every member of the set
+(``set_growth``), otherwise ``DesignLimitError``, as for a speed with no admissible controller.
 """
 
 from __future__ import annotations
@@ -30,6 +41,7 @@ import numpy as np
 from rig.aero import emulation, robust_flutter, suppression
 
 FAMILY = np.linspace(0.0, 1.0, 11)  # delta: the bare article to the heaviest loading the U fit spans
+MAX_DESIGNS = 4  # syntheses per speed in the worst-case iteration
 
 
 def with_basis(em: emulation.EmulationModel, basis) -> emulation.EmulationModel:
@@ -47,6 +59,53 @@ def open_loop_growth(em: emulation.EmulationModel, speed: float, density: float)
     return suppression.growth(suppression._continuous(np.linalg.eigvals(suppression.sampled_plant(em, speed, density).A)))[0]
 
 
+def vertices(params, configs, nominal: emulation.EmulationModel) -> tuple[tuple[str, object], ...]:
+    """((description, ``ModalBasis``), ...) the bag set's loaded repeated vertices on ``nominal``'s
+    flutter modes: ``params`` the article's parameters, ``configs`` the configurations whose bags
+    span the set (``rig.model.configurations.sandbag_ranges``)."""
+    import rig
+    from rig.aero import bag_flutter, bag_set
+    from rig.model import configurations as cf
+
+    the_set = bag_set.BagSet(cf.sandbag_ranges(configs), params, "repeated")
+    corners = [the_set.configuration(u) for u in np.array(np.meshgrid(*[[0.0, 1.0]] * 3, indexing="ij")).reshape(3, -1).T]
+    a0 = rig.build_article(params, cf.Configuration(0, "nominal"))
+    modes0 = rig.normal_modes(a0.model, a0.qpos_eq)
+    out, seen = [], set()
+    for c in corners:
+        if c.sandbags and bag_set.key(c) not in seen:
+            seen.add(bag_set.key(c))
+            a = rig.build_article(params, c)
+            out.append((bag_set.describe(c), bag_flutter.on_nominal_modes(nominal.tm.basis, rig.normal_modes(a.model, a.qpos_eq), modes0)))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class DesignSet:
+    """FS-Hinf's design set on the nominal model: ``U`` {mode: U} and ``deltas`` the frequency
+    family, ``vertices`` ((description, ``ModalBasis``), ...) the bag set's (``vertices``)."""
+
+    U: dict
+    vertices: tuple
+    deltas: np.ndarray = dataclasses.field(default_factory=lambda: FAMILY.copy())
+
+    def members(self, em: emulation.EmulationModel) -> dict[str, emulation.EmulationModel]:
+        """{name: the member's model}: 'delta 0.3', ..., then each vertex's description."""
+        out = {f"delta {d:g}": member(em, self.U, d) for d in self.deltas}
+        out.update((name, with_basis(em, b)) for name, b in self.vertices)
+        return out
+
+
+def design_set(params, configs, nominal: emulation.EmulationModel, U: dict[str, float] | None = None) -> DesignSet:
+    """The ``DesignSet`` of ``params``' article with ``configs``' bags (``U`` default ``design_U()``)."""
+    return DesignSet(suppression.design_U() if U is None else U, vertices(params, configs, nominal))
+
+
+def _fastest(growths: dict[str, float], skip=()) -> str | None:
+    names = [n for n in growths if n not in skip]
+    return max(names, key=lambda n: growths[n]) if names else None  # the first of equals
+
+
 def worst_member(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float], deltas=FAMILY) -> float:
     """The delta of ``deltas`` whose open loop grows fastest at ``speed`` (the first of equals)."""
     g = [open_loop_growth(member(em, U, d), speed, density) for d in deltas]
@@ -60,29 +119,42 @@ def family_growth(em: emulation.EmulationModel, speed: float, density: float, co
                      for d in deltas])
 
 
+def set_growth(members: dict, speed: float, density: float, controller) -> dict[str, float]:
+    """{member: the closed loop's largest growth rate (1/s)} in the rig's sampled loop at ``speed``."""
+    return {n: suppression.growth(suppression.closed_loop_poles(m, speed, density, controller))[0] for n, m in members.items()}
+
+
 @dataclass(frozen=True)
 class RobustDesign:
-    """One FS-Hinf design: ``gamma`` (the central controller's), the design member ``delta``,
-    ``deltas`` the family checked and ``growth`` (1/s) its closed loop's at each."""
+    """One FS-Hinf design: ``gamma`` (the central controller's), ``member`` the design member's
+    name, ``tried`` the members synthesised on in turn, ``growth`` {member: closed loop 1/s}."""
 
     gamma: float
-    delta: float
-    deltas: np.ndarray
-    growth: np.ndarray
+    member: str
+    tried: tuple
+    growth: dict
 
 
-def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float] | None = None, *,
-                    deltas=FAMILY, name: str = "FS-Hinf"):
-    """The FS-Hinf law at ``speed`` (m/s) on ``em`` (the nominal configuration's model): (a
-    ``DiscreteController`` as ``suppression.hinf``'s, ``RobustDesign``). ``U`` {mode: U} (default
-    ``suppression.design_U()``). Raises ``DesignLimitError`` when no admissible controller exists
-    at the worst member or the closed loop grows at a member of ``deltas``."""
-    U = suppression.design_U() if U is None else U
-    d = worst_member(em, speed, density, U, deltas)
-    law, gamma = suppression.hinf(member(em, U, d), float(speed), density, U, name=name)
-    g = family_growth(em, speed, density, law, U, deltas)
-    if np.max(g) >= 0:
-        bad = float(np.asarray(deltas)[int(np.argmax(g))])
-        raise suppression.DesignLimitError(f"{name} at {speed:g} m/s: the design at delta = {d:g} grows at "
-                                           f"{np.max(g):+.3g} 1/s at the family's member delta = {bad:g}: not robustly stabilising")
-    return law, RobustDesign(float(gamma), d, np.asarray(deltas, dtype=float), g)
+def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, design: DesignSet, *, name: str = "FS-Hinf"):
+    """The FS-Hinf law at ``speed`` (m/s) on ``em`` (the nominal configuration's model) robust on
+    ``design`` (the module text): (a ``DiscreteController`` as ``suppression.hinf``'s,
+    ``RobustDesign``). Raises ``DesignLimitError`` when no synthesis of the iteration is admissible
+    or none decays at every member."""
+    members = design.members(em)
+    at = _fastest({n: open_loop_growth(m, speed, density) for n, m in members.items()})
+    tried, last = [], None
+    while at is not None and len(tried) < MAX_DESIGNS:
+        tried.append(at)
+        try:
+            law, gamma = suppression.hinf(members[at], float(speed), density, design.U, name=name)
+        except suppression.DesignLimitError as exc:
+            last = str(exc)
+            break
+        g = set_growth(members, speed, density, law)
+        worst = _fastest(g)
+        if g[worst] < 0:
+            return law, RobustDesign(float(gamma), at, tuple(tried), g)
+        last = f"grows at {g[worst]:+.3g} 1/s at the member {worst}"
+        at = None if worst in tried else worst
+    raise suppression.DesignLimitError(f"{name} at {speed:g} m/s: no design of the worst-case iteration (on "
+                                       f"{'; then '.join(tried)}) decays at every member of the sandbag set: {last}")

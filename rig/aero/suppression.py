@@ -456,22 +456,27 @@ class Superposed:
 
 
 def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel | None, density: float,
-              U: dict[str, float] | None = None):
+              U: dict[str, float] | None = None, design=None):
     """speed -> the named suppression law at that speed: ``FS-LQG`` on the tested
     configuration's own model ``em``; ``FS-LQG-nominal``, ``FS-Hinf-nominal`` and the robust
     ``FS-Hinf`` (``robust_suppression.hinf_worst_case``) on ``nominal`` (configuration 0's: the
-    design does not know the sandbags); ``U`` the H-infinity laws' design uncertainty (default ``design_U()``, the model's parameter file's)."""
+    design does not know the sandbags); ``U`` FS-Hinf-nominal's design uncertainty (default
+    ``design_U()``, the model's parameter file's); ``design`` FS-Hinf's
+    ``robust_suppression.DesignSet`` (required for it: ``robust_suppression.design_set``)."""
     if name not in NAMES:
         raise ValueError(f"suppression controller {name!r}: expected one of {', '.join(NAMES)}")
     model = em if name == "FS-LQG" else nominal
     if model is None:
         raise ValueError(f"{name}: needs the nominal configuration's model")
+    if name == "FS-Hinf":
+        if design is None:
+            raise ValueError("FS-Hinf: needs its design set (rig.aero.robust_suppression.design_set: the frequency "
+                             "family and the bag set's vertices)")
+        from rig.aero.robust_suppression import hinf_worst_case
+
+        return lambda V: hinf_worst_case(model, float(V), density, design, name=name)[0]
     if name in HINF_NAMES:
         U = design_U() if U is None else U
-        if name == "FS-Hinf":
-            from rig.aero.robust_suppression import hinf_worst_case
-
-            return lambda V: hinf_worst_case(model, float(V), density, U, name=name)[0]
         return lambda V: hinf(model, float(V), density, U, name=name)[0]
     return lambda U: lqg(model, float(U), density, name=name)
 
@@ -500,14 +505,20 @@ def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0,
     configuration's own aeroelastic model in the rig's sampled loop; law "none" is the open loop
     (on a 0.25 m/s grid). A law that cannot be designed at a speed ends its search there (note
     "design limit")."""
+    from rig.aero.robust_suppression import design_set
+    from rig.model import configurations as cf, params as pm
+
     rho, model = configuration_models(parameters)
     nominal = model(0)
+    prm = pm.load(parameters) if parameters else pm.load()
+    robust = design_set(prm, cf.load_all(prm), nominal, design_U(parameters)) if "FS-Hinf" in laws else None
     out = {}
     for c in configs:
         em = nominal if c == 0 else model(c)
         out[(c, "none")] = (*closed_loop_flutter(em, rho, np.arange(speeds[0] - 5, speeds[0] + 15, 0.25), lambda U: None), "")
         for law in laws:
-            design, done = scheduled(law, em, nominal, rho, U=design_U(parameters) if law in HINF_NAMES else None), []
+            design, done = scheduled(law, em, nominal, rho, U=design_U(parameters) if law in HINF_NAMES else None,
+                                     design=robust if law == "FS-Hinf" else None), []
 
             def tracked(U, design=design, done=done):
                 ctrl = design(U)

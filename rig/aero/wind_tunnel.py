@@ -56,7 +56,7 @@ from pathlib import Path
 import numpy as np
 
 from rig.tables import write_csv
-from rig.aero import burst_level, coulomb_decay, emulation, ironbird, law_on, pk, rfa as rfas, suppression, tunnel
+from rig.aero import burst_level, coulomb_decay, emulation, ironbird, law_on, pk, rfa as rfas, robust_suppression, suppression, tunnel
 from rig.aero.law_on import AT_FLOOR, FELL_TO_FLOOR, closed_loop_root, envelope_growth, fell_to_floor, law_force_lookup
 from rig.aero.partner import identify_partner, partner_block, window_roots
 
@@ -396,9 +396,13 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     partner = _partner_mode(p_rfa, watched)
     partner_name = None if partner is None else p_rfa.names[partner]
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
-    design = (lambda U: fixed) if controller not in suppression.NAMES else suppression.scheduled(
-        controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density,
-        U=suppression.design_U(parameters, configurations) if controller in suppression.HINF_NAMES else None)
+    if controller in suppression.NAMES:
+        nominal = em if config == 0 or controller == "FS-LQG" else _nominal_model(setup)
+        U = suppression.design_U(parameters, configurations) if controller in suppression.HINF_NAMES else None
+        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U) if controller == "FS-Hinf" else None)
+        design = suppression.scheduled(controller, em, nominal, density, U=U, design=robust)
+    else:
+        design = lambda U: fixed  # noqa: E731
     laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
     calibration = experiment.Rig(article).actuator_calibration if any(law is not None for law in laws) else None
     out = Path(out)

@@ -69,7 +69,7 @@ LAW_VERDICT = ("burst sized to the floor, envelope verdict on-line and after; FS
 # A suite law's design revision, in its points' keys (a suite law's digest is its name): FS-Hinf
 # designed at the sandbag family's worst member (rig.aero.robust_suppression), the earlier law
 # FS-Hinf-nominal.
-LAW_DESIGN = {"FS-Hinf": "designed at the sandbag family's worst member"}
+LAW_DESIGN = {"FS-Hinf": "worst-case iteration over the frequency family and the bag set's repeated vertices, 4 syntheses"}
 # How the dry tunnel's commands reach the stingers (rig.aero.law_on.law_force_lookup, the loop's
 # DeadzoneInverse.superposed): in the emulated points' keys, for the same reason.
 EMULATION_DRIVE = "deadzone inverse, gust commands superposed on the burst's drive"
@@ -234,16 +234,19 @@ class _Files:
         self._tmp.cleanup()
 
 
-def _design(label: str, ctrl: dict, arg, em, nominal, density: float, parameters=None, configurations=None):
-    """speed -> the loop's controller (None for the open loop), as run_wind_tunnel runs it (FS-Hinf's
-    design uncertainty from the task's ``parameters`` and ``configurations`` files)."""
+def _design(label: str, ctrl: dict, arg, em, nominal, density: float, setup, parameters=None, configurations=None):
+    """speed -> the loop's controller (None for the open loop), as run_wind_tunnel runs it (the H-infinity
+    laws' design uncertainty from the task's ``parameters`` and ``configurations`` files, FS-Hinf's
+    design set from ``setup``'s, the ``ironbird.FlutterSetup``)."""
+    from rig.aero import robust_suppression
     from rig.experiment import load_controller
 
     if ctrl["kind"] == "open loop":
         return lambda U: None
     if ctrl["kind"] == "suppression":
         U = suppression.design_U(parameters, configurations) if label in suppression.HINF_NAMES else None
-        return suppression.scheduled(label, em, nominal, density, U=U)
+        robust = robust_suppression.design_set(setup.params, setup.configs, nominal, U) if label == "FS-Hinf" else None
+        return suppression.scheduled(label, em, nominal, density, U=U, design=robust)
     fixed = load_controller(arg)
     return lambda U: fixed
 
@@ -282,7 +285,7 @@ def predict(task: dict) -> dict:
                 nominal = em if cid == 0 else _nominal_model(setup, prm)
             with _Files(task, label) as (_, _, arg, _d2):
                 try:
-                    v, f = suppression.closed_loop_flutter(em, density, grid, _design(label, ctrl, arg, em, nominal, density, ppath, cpath))
+                    v, f = suppression.closed_loop_flutter(em, density, grid, _design(label, ctrl, arg, em, nominal, density, setup, ppath, cpath))
                 except (ValueError, TypeError, np.linalg.LinAlgError) as exc:  # a loop the model cannot close (sizes)
                     out["loops"][label] = (None, None, f"no model prediction ({type(exc).__name__}: {exc})")
                     continue

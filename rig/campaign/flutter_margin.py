@@ -201,7 +201,8 @@ def run_flutter_montecarlo(spec: FlutterMonteCarloSpec, progress=None) -> Flutte
                 if spec.controllers:
                     from rig.campaign.flutter_margin_closed_loop import ClosedLoop
 
-                    closed = ClosedLoop.start(spec.controllers, article, basis, fit, members, setup.density, spec.speed)
+                    closed = ClosedLoop.start(spec.controllers, article, basis, fit, members, setup.density, spec.speed,
+                                                      setup.configs)
             else:
                 if rule == "bags":
                     U = bag_flutter.bag_family(surveyed, basis, prm)

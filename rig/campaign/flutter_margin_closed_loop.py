@@ -48,9 +48,14 @@ class ClosedLoop:
     margins: dict = field(default_factory=dict)
 
     @classmethod
-    def start(cls, laws, article0, basis0, fit0, members: bag_set.Members, density: float, speed: float):
+    def start(cls, laws, article0, basis0, fit0, members: bag_set.Members, density: float, speed: float, configs):
+        """``configs`` the configurations whose bags span the set (FS-Hinf's design set's vertices)."""
+        from rig.aero.robust_suppression import design_set
+
         nominal = clm.loop_model(article0, basis0, fit0)
-        return cls({n: clm.Schedule(n, nominal, density) for n in laws}, nominal, members, speed)
+        robust = design_set(members.params, configs, nominal) if "FS-Hinf" in laws else None
+        return cls({n: clm.Schedule(n, nominal, density, design=robust if n == "FS-Hinf" else None) for n in laws},
+                   nominal, members, speed)
 
     def configuration(self, cid: int, config, article, basis, fit) -> None:
         """Rows of configuration ``cid`` on its own model and as a member on the nominal modes."""
