@@ -181,8 +181,13 @@ def test_quick_campaign_csv_reuse_and_refusals(tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def full_campaign(tmp_path_factory):
-    """All configurations x both modes x every loop on 2 workers (README: the table and its time)."""
-    out = tmp_path_factory.mktemp("flutter_campaign")
+    """All configurations x both modes x every loop on 2 workers (README: the table and its time).
+    ``IRONBIRD_FLUTTER_CAMPAIGN_OUT``: a folder to run it in (resumed: a finished campaign's runs are
+    reused, so the tests judge a folder made by ``ironbird campaign --wind-tunnel --workers 2``)."""
+    import os
+
+    given = os.environ.get("IRONBIRD_FLUTTER_CAMPAIGN_OUT")
+    out = Path(given) if given else tmp_path_factory.mktemp("flutter_campaign")
     assert cli.main(["campaign", "--wind-tunnel", "--workers", "2", "--out", str(out)]) == 0
     return out, read_csv(out / "flutter_campaign.csv")
 
