@@ -1,6 +1,6 @@
 """Benchmark: bare physics stepping against the rig's open- and closed-loop experiments.
 
-    ironbird bench [--config N] [--duration S] [--seed K] [--repeat R] [--timestep S] [--mass-scaling]
+    ironbird bench [--config N] [--duration S] [--seed K] [--repeat R] [--timestep S] [--unscaled]
 
 On one model (the article with the rig's stiction applied), measures
 - bare ``mj_step`` throughput: one call of nstep = all the steps, and a Python loop of
@@ -26,9 +26,10 @@ cost ratio to bare stepping (time per physics step / bare's), in CPU time (``tim
 best of ``--repeat``: every row runs on one thread, and CPU time is the least disturbed by other
 load on a shared machine). Goal: closed loop <= 1.5x.
 
-``--mass-scaling``: the same rows on the article built with selective mass scaling
-(``rig.model.mass_scaling``) at a 0.5 ms step (or ``--timestep``), the loop's computational delay
-the hardware's 0.25 ms as always (the step it falls in takes the mean force); no air rows.
+The default article carries selective mass scaling (``rig.model.mass_scaling``) at the parameter
+file's 0.5 ms step. ``--unscaled``: the same rows on the comparison candidate, the article built
+without it at a 0.25 ms step (or ``--timestep``), the loop's computational delay the hardware's
+0.25 ms as always; no air rows. (``--mass-scaling`` is gone: it is now the default.)
 
 ``--step-candidates``: instead, the candidates for a cheaper physics step side by side
 (``rig.analysis.step_benchmark``): CPU time per step, real-time factor and ratio to the committed
@@ -56,8 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeat", type=int, default=3, help="best of this many timings per row (default 3)")
     p.add_argument("--timestep", type=float, default=None, help="override the physics step (s; default the parameter file's)")
     p.add_argument("--wind-tunnel", type=float, default=25.0, help="air speed of the wind-tunnel rows (m/s, default 25; 0: no such rows)")
-    p.add_argument("--mass-scaling", action="store_true",
-                   help="build with selective mass scaling at a 0.5 ms step (or --timestep); no air rows")
+    p.add_argument("--unscaled", action="store_true",
+                   help="build without selective mass scaling (the default has it) at a 0.25 ms step (or --timestep); no air rows")
+    p.add_argument("--mass-scaling", action="store_true", help=argparse.SUPPRESS)  # now the default: refused below
     p.add_argument("--step-candidates", action="store_true", help="measure the physics-step candidates instead (speed and fidelity)")
     return p
 
@@ -84,6 +86,11 @@ def step_candidates(args) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.mass_scaling:
+        print("error: --mass-scaling: selective mass scaling at a 0.5 ms step is now the model's default "
+              "([simulation] mass_scaling = 1 in the parameter file); run without it, or with --unscaled for "
+              "the 0.25 ms comparison candidate", file=sys.stderr)
+        return 2
     if args.step_candidates:
         return step_candidates(args)
     if not (args.wind_tunnel >= 0 and args.wind_tunnel < 340):
@@ -101,8 +108,8 @@ def main(argv: list[str] | None = None) -> int:
     from rig.model.build import build_article
 
     prm = params.load()
-    if args.mass_scaling:
-        prm = prm.replace({("simulation", "mass_scaling"): 1, ("simulation", "timestep"): args.timestep or 0.0005})
+    if args.unscaled:
+        prm = prm.replace({("simulation", "mass_scaling"): 0, ("simulation", "timestep"): args.timestep or 0.00025})
         args.wind_tunnel = 0.0
     elif args.timestep is not None:
         prm = prm.replace({("simulation", "timestep"): args.timestep})

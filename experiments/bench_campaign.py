@@ -45,7 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=int, default=4, help="Monte Carlo draws (default 4; 0 skips it)")
     p.add_argument("--simulate", type=worker_counts, default=[], help="cluster sizes to simulate from the measured costs, e.g. 4,8,16")
     p.add_argument("--parameters", type=Path, default=None,
-                   help="parameter file (default the model's; e.g. one with [simulation] mass_scaling = 1 at a 0.5 ms step)")
+                   help="parameter file (default the model's, mass-scaled at a 0.5 ms step; e.g. one with [simulation] "
+                        "mass_scaling = 0 and timestep = 0.00025, the unscaled comparison candidate)")
     p.add_argument("--simulate-from", type=Path, default=None,
                    help="simulate --simulate's sizes from a campaign folder's stored runs (its designs timed again here) instead of running")
     return p

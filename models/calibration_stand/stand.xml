@@ -1,7 +1,7 @@
 <mujoco model="calibration_stand">
   <compiler angle="radian"/>
 
-  <option timestep="0.00025">
+  <option timestep="0.0005">
     <flag contact="disable"/>
   </option>
 
@@ -27,7 +27,7 @@
   </worldbody>
 
   <equality>
-    <connect name="load_cell" body1="load_cell" body2="world" anchor="0 0 0" solref="0.0005" solimp="0.99 0.999"/>
+    <connect name="load_cell" body1="load_cell" body2="world" anchor="0 0 0" solref="0.001" solimp="0.99 0.999"/>
   </equality>
 
   <actuator>

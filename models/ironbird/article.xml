@@ -1,7 +1,7 @@
 <mujoco model="ironbird_nominal">
   <compiler angle="radian" meshdir="assets"/>
 
-  <option timestep="0.00025">
+  <option timestep="0.0005">
     <flag contact="disable" warmstart="disable"/>
   </option>
 
@@ -116,7 +116,7 @@
         <joint name="fuselage_fwd_1_torsion" stiffness="46792.6" damping="4.96485" axis="1 0 0"/>
         <geom name="fuselage_fwd_1" pos="-7.77156e-16 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_1"/>
         <body name="fuselage_fwd_2" pos="0.295853 0 0">
-          <joint name="fuselage_fwd_2_bending" stiffness="452813" damping="48.045" axis="0 1 0"/>
+          <joint name="fuselage_fwd_2_bending" stiffness="452813" armature="0.0326838" damping="48.045" axis="0 1 0"/>
           <geom name="fuselage_fwd_2" pos="-7.77156e-16 0 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="fuselage_fwd_2"/>
           <geom name="nose_ballast_left" size="0.03 0.02 0.02" pos="0.265853 0.215301 -0.0809185" type="box" rgba="0.62 0.64 0.68 1" mass="3.00018"/>
           <geom name="nose_ballast_right" size="0.03 0.02 0.02" pos="0.265853 -0.215301 -0.0809185" type="box" rgba="0.62 0.64 0.68 1" mass="3.00018"/>
@@ -152,13 +152,13 @@
             <geom name="wing_left_2_le_flange" pos="-1.13798e-15 -1.66533e-16 -2.60209e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_le_flange"/>
             <geom name="wing_left_2_te_flange" pos="1.13798e-15 -1.66533e-16 3.31766e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_2_te_flange"/>
             <body name="wing_left_3" pos="0 0.0627378 0">
-              <joint name="wing_left_3_bending" stiffness="1406.32" damping="0.149215" axis="1 0 0"/>
+              <joint name="wing_left_3_bending" stiffness="1406.32" armature="6.72048e-05" damping="0.149215" axis="1 0 0"/>
               <joint name="wing_left_3_torsion" stiffness="1969.46" damping="0.208966" axis="0 1 0"/>
               <geom name="wing_left_3" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3"/>
               <geom name="wing_left_3_le_flange" pos="-1.13798e-15 -1.66533e-16 9.1073e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_le_flange"/>
               <geom name="wing_left_3_te_flange" pos="1.05471e-15 -1.52656e-16 8.45678e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_3_te_flange"/>
               <body name="wing_left_4" pos="0 0.0627378 0">
-                <joint name="wing_left_4_bending" stiffness="1294.43" damping="0.137343" axis="1 0 0"/>
+                <joint name="wing_left_4_bending" stiffness="1294.43" armature="0.000224728" damping="0.137343" axis="1 0 0"/>
                 <joint name="wing_left_4_torsion" stiffness="1812.09" damping="0.192269" axis="0 1 0"/>
                 <geom name="wing_left_4" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4"/>
                 <geom name="wing_left_4_le_flange" pos="-1.05471e-15 -1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_4_le_flange"/>
@@ -170,20 +170,20 @@
                   <geom name="wing_left_5_le_flange" pos="-1.249e-15 -1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_le_flange"/>
                   <geom name="wing_left_5_te_flange" pos="1.249e-15 -1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_5_te_flange"/>
                   <body name="wing_left_6" pos="0 0.0627378 0">
-                    <joint name="wing_left_6_bending" stiffness="1088.8" damping="0.115526" axis="1 0 0"/>
+                    <joint name="wing_left_6_bending" stiffness="1088.8" armature="7.09648e-05" damping="0.115526" axis="1 0 0"/>
                     <joint name="wing_left_6_torsion" stiffness="1522.96" damping="0.161592" axis="0 1 0"/>
                     <geom name="wing_left_6" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6"/>
                     <geom name="wing_left_6_le_flange" pos="-1.13798e-15 -1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_le_flange"/>
                     <geom name="wing_left_6_te_flange" pos="1.13798e-15 -1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_6_te_flange"/>
                     <site name="gust_left_attach" size="0.006" pos="0.107606 0.0313689 -0.00100909"/>
                     <body name="wing_left_7" pos="0 0.0627378 0">
-                      <joint name="wing_left_7_bending" stiffness="994.728" damping="0.105544" axis="1 0 0"/>
+                      <joint name="wing_left_7_bending" stiffness="994.728" armature="9.13583e-06" damping="0.105544" axis="1 0 0"/>
                       <joint name="wing_left_7_torsion" stiffness="1390.72" damping="0.14756" axis="0 1 0"/>
                       <geom name="wing_left_7" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7"/>
                       <geom name="wing_left_7_le_flange" pos="-1.249e-15 -1.80411e-16 2.12504e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_le_flange"/>
                       <geom name="wing_left_7_te_flange" pos="1.249e-15 -1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_7_te_flange"/>
                       <body name="wing_left_8" pos="0 0.0627378 0">
-                        <joint name="wing_left_8_bending" stiffness="906.248" damping="0.0961559" axis="1 0 0"/>
+                        <joint name="wing_left_8_bending" stiffness="906.248" armature="5.0552e-05" damping="0.0961559" axis="1 0 0"/>
                         <joint name="wing_left_8_torsion" stiffness="1266.35" damping="0.134364" axis="0 1 0"/>
                         <geom name="wing_left_8" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8"/>
                         <geom name="wing_left_8_le_flange" pos="-1.13798e-15 -1.66533e-16 -3.46945e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_8_le_flange"/>
@@ -196,7 +196,7 @@
                           <geom name="wing_left_9_te_flange" pos="1.13798e-15 -1.66533e-16 3.20924e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_9_te_flange"/>
                           <site name="aileron_left_attach" size="0.006" pos="-0.150649 0 -0.000932706"/>
                           <body name="wing_left_10" pos="0 0.0627378 0">
-                            <joint name="wing_left_10_bending" stiffness="745.386" damping="0.0790879" axis="1 0 0"/>
+                            <joint name="wing_left_10_bending" stiffness="745.386" armature="0.000182429" damping="0.0790879" axis="1 0 0"/>
                             <joint name="wing_left_10_torsion" stiffness="1040.32" damping="0.110381" axis="0 1 0"/>
                             <geom name="wing_left_10" pos="0 -2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10"/>
                             <geom name="wing_left_10_le_flange" pos="-9.4369e-16 -1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_left_10_le_flange"/>
@@ -227,13 +227,13 @@
             <geom name="wing_right_2_le_flange" pos="-1.249e-15 1.80411e-16 -1.36609e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_le_flange"/>
             <geom name="wing_right_2_te_flange" pos="1.249e-15 1.80411e-16 2.21177e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_2_te_flange"/>
             <body name="wing_right_3" pos="0 -0.0627378 0">
-              <joint name="wing_right_3_bending" stiffness="1406.32" damping="0.149215" axis="1 0 0"/>
+              <joint name="wing_right_3_bending" stiffness="1406.32" armature="8.73058e-05" damping="0.149215" axis="1 0 0"/>
               <joint name="wing_right_3_torsion" stiffness="1969.46" damping="0.208966" axis="0 1 0"/>
               <geom name="wing_right_3" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3"/>
               <geom name="wing_right_3_le_flange" pos="-1.13798e-15 1.66533e-16 9.1073e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_le_flange"/>
               <geom name="wing_right_3_te_flange" pos="1.05471e-15 1.52656e-16 8.45678e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_3_te_flange"/>
               <body name="wing_right_4" pos="0 -0.0627378 0">
-                <joint name="wing_right_4_bending" stiffness="1294.43" damping="0.137343" axis="1 0 0"/>
+                <joint name="wing_right_4_bending" stiffness="1294.43" armature="0.000201328" damping="0.137343" axis="1 0 0"/>
                 <joint name="wing_right_4_torsion" stiffness="1812.09" damping="0.192269" axis="0 1 0"/>
                 <geom name="wing_right_4" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4"/>
                 <geom name="wing_right_4_le_flange" pos="-1.05471e-15 1.52656e-16 8.23994e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_4_le_flange"/>
@@ -245,20 +245,20 @@
                   <geom name="wing_right_5_le_flange" pos="-1.249e-15 1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_le_flange"/>
                   <geom name="wing_right_5_te_flange" pos="1.249e-15 1.80411e-16 9.54098e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_5_te_flange"/>
                   <body name="wing_right_6" pos="0 -0.0627378 0">
-                    <joint name="wing_right_6_bending" stiffness="1088.8" damping="0.115526" axis="1 0 0"/>
+                    <joint name="wing_right_6_bending" stiffness="1088.8" armature="7.37875e-05" damping="0.115526" axis="1 0 0"/>
                     <joint name="wing_right_6_torsion" stiffness="1522.96" damping="0.161592" axis="0 1 0"/>
                     <geom name="wing_right_6" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6"/>
                     <geom name="wing_right_6_le_flange" pos="-1.13798e-15 1.66533e-16 8.67362e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_le_flange"/>
                     <geom name="wing_right_6_te_flange" pos="1.249e-15 1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_6_te_flange"/>
                     <site name="gust_right_attach" size="0.006" pos="0.107606 -0.0313689 -0.00100909"/>
                     <body name="wing_right_7" pos="0 -0.0627378 0">
-                      <joint name="wing_right_7_bending" stiffness="994.728" damping="0.105544" axis="1 0 0"/>
+                      <joint name="wing_right_7_bending" stiffness="994.728" armature="1.27839e-05" damping="0.105544" axis="1 0 0"/>
                       <joint name="wing_right_7_torsion" stiffness="1390.72" damping="0.14756" axis="0 1 0"/>
                       <geom name="wing_right_7" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7"/>
                       <geom name="wing_right_7_le_flange" pos="-1.249e-15 1.80411e-16 9.32414e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_le_flange"/>
                       <geom name="wing_right_7_te_flange" pos="1.13798e-15 1.66533e-16 -3.46945e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_7_te_flange"/>
                       <body name="wing_right_8" pos="0 -0.0627378 0">
-                        <joint name="wing_right_8_bending" stiffness="906.248" damping="0.0961559" axis="1 0 0"/>
+                        <joint name="wing_right_8_bending" stiffness="906.248" armature="4.64095e-05" damping="0.0961559" axis="1 0 0"/>
                         <joint name="wing_right_8_torsion" stiffness="1266.35" damping="0.134364" axis="0 1 0"/>
                         <geom name="wing_right_8" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8"/>
                         <geom name="wing_right_8_le_flange" pos="-1.13798e-15 1.66533e-16 -1.53957e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_8_le_flange"/>
@@ -271,7 +271,7 @@
                           <geom name="wing_right_9_te_flange" pos="1.249e-15 1.80411e-16 2.08167e-17" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_9_te_flange"/>
                           <site name="aileron_right_attach" size="0.006" pos="-0.150649 0 -0.000932706"/>
                           <body name="wing_right_10" pos="0 -0.0627378 0">
-                            <joint name="wing_right_10_bending" stiffness="745.386" damping="0.0790879" axis="1 0 0"/>
+                            <joint name="wing_right_10_bending" stiffness="745.386" armature="0.000178431" damping="0.0790879" axis="1 0 0"/>
                             <joint name="wing_right_10_torsion" stiffness="1040.32" damping="0.110381" axis="0 1 0"/>
                             <geom name="wing_right_10" pos="0 2.498e-16 0" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10"/>
                             <geom name="wing_right_10_le_flange" pos="-9.4369e-16 1.38778e-16 6.72205e-18" quat="1 0 0 0" type="mesh" rgba="0.62 0.64 0.68 1" density="7850" mesh="wing_right_10_le_flange"/>
@@ -398,105 +398,105 @@
       <joint joint="susp_roll" coef="-0.140921"/>
       <joint joint="susp_yaw" coef="-0.18"/>
     </fixed>
-    <fixed name="modal_damper_bending_1_sym" damping="6.60711" springlength="0">
-      <joint joint="susp_z" coef="0.20661"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-0.151703"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-0.0658827"/>
-      <joint joint="fuselage_aft_1_bending" coef="0.348103"/>
-      <joint joint="fuselage_aft_2_bending" coef="0.143005"/>
-      <joint joint="fuselage_wing_mount_heave" coef="-1.93569"/>
-      <joint joint="wing_left_1_bending" coef="-0.466981"/>
-      <joint joint="wing_left_2_bending" coef="-0.403778"/>
-      <joint joint="wing_left_3_bending" coef="-0.34029"/>
-      <joint joint="wing_left_4_bending" coef="-0.277402"/>
-      <joint joint="wing_left_5_bending" coef="-0.216462"/>
-      <joint joint="wing_left_6_bending" coef="-0.159178"/>
-      <joint joint="wing_left_7_bending" coef="-0.107517"/>
-      <joint joint="wing_left_8_bending" coef="-0.0636046"/>
-      <joint joint="wing_left_9_bending" coef="-0.0296252"/>
-      <joint joint="wing_right_1_bending" coef="0.466981"/>
-      <joint joint="wing_right_2_bending" coef="0.403778"/>
-      <joint joint="wing_right_3_bending" coef="0.34029"/>
-      <joint joint="wing_right_4_bending" coef="0.277402"/>
-      <joint joint="wing_right_5_bending" coef="0.216462"/>
-      <joint joint="wing_right_6_bending" coef="0.159178"/>
-      <joint joint="wing_right_7_bending" coef="0.107517"/>
-      <joint joint="wing_right_8_bending" coef="0.0636046"/>
-      <joint joint="wing_right_9_bending" coef="0.0296252"/>
-      <joint joint="gust_left_armature" coef="-0.0220191"/>
-      <joint joint="aileron_left_armature" coef="-0.044209"/>
-      <joint joint="gust_right_armature" coef="-0.0220191"/>
-      <joint joint="aileron_right_armature" coef="-0.044209"/>
+    <fixed name="modal_damper_bending_1_sym" damping="6.60699" springlength="0">
+      <joint joint="susp_z" coef="0.206608"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.1517"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.0658862"/>
+      <joint joint="fuselage_aft_1_bending" coef="0.348094"/>
+      <joint joint="fuselage_aft_2_bending" coef="0.143001"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-1.93564"/>
+      <joint joint="wing_left_1_bending" coef="-0.46697"/>
+      <joint joint="wing_left_2_bending" coef="-0.403769"/>
+      <joint joint="wing_left_3_bending" coef="-0.340302"/>
+      <joint joint="wing_left_4_bending" coef="-0.277452"/>
+      <joint joint="wing_left_5_bending" coef="-0.216458"/>
+      <joint joint="wing_left_6_bending" coef="-0.159186"/>
+      <joint joint="wing_left_7_bending" coef="-0.107516"/>
+      <joint joint="wing_left_8_bending" coef="-0.0636074"/>
+      <joint joint="wing_left_9_bending" coef="-0.0296246"/>
+      <joint joint="wing_right_1_bending" coef="0.46697"/>
+      <joint joint="wing_right_2_bending" coef="0.403769"/>
+      <joint joint="wing_right_3_bending" coef="0.340307"/>
+      <joint joint="wing_right_4_bending" coef="0.277447"/>
+      <joint joint="wing_right_5_bending" coef="0.216458"/>
+      <joint joint="wing_right_6_bending" coef="0.159187"/>
+      <joint joint="wing_right_7_bending" coef="0.107516"/>
+      <joint joint="wing_right_8_bending" coef="0.0636071"/>
+      <joint joint="wing_right_9_bending" coef="0.0296246"/>
+      <joint joint="gust_left_armature" coef="-0.0220185"/>
+      <joint joint="aileron_left_armature" coef="-0.0442081"/>
+      <joint joint="gust_right_armature" coef="-0.0220185"/>
+      <joint joint="aileron_right_armature" coef="-0.0442081"/>
     </fixed>
-    <fixed name="modal_damper_bending_1_asym" damping="9.85875" springlength="0">
-      <joint joint="susp_y" coef="0.0438515"/>
-      <joint joint="susp_roll" coef="-0.0930761"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="-0.148208"/>
-      <joint joint="fuselage_aft_1_torsion" coef="-0.291659"/>
-      <joint joint="wing_left_1_bending" coef="0.321734"/>
-      <joint joint="wing_left_2_bending" coef="0.287524"/>
-      <joint joint="wing_left_3_bending" coef="0.250288"/>
-      <joint joint="wing_left_4_bending" coef="0.210413"/>
-      <joint joint="wing_left_5_bending" coef="0.168959"/>
-      <joint joint="wing_left_6_bending" coef="0.127546"/>
-      <joint joint="wing_left_7_bending" coef="0.0882146"/>
-      <joint joint="wing_left_8_bending" coef="0.0533015"/>
-      <joint joint="wing_left_9_bending" coef="0.0252962"/>
-      <joint joint="wing_left_10_bending" coef="0.00671603"/>
-      <joint joint="wing_right_1_bending" coef="0.321734"/>
-      <joint joint="wing_right_2_bending" coef="0.287524"/>
-      <joint joint="wing_right_3_bending" coef="0.250288"/>
-      <joint joint="wing_right_4_bending" coef="0.210413"/>
-      <joint joint="wing_right_5_bending" coef="0.168959"/>
-      <joint joint="wing_right_6_bending" coef="0.127546"/>
-      <joint joint="wing_right_7_bending" coef="0.0882146"/>
-      <joint joint="wing_right_8_bending" coef="0.0533015"/>
-      <joint joint="wing_right_9_bending" coef="0.0252962"/>
-      <joint joint="wing_right_10_bending" coef="0.00671603"/>
-      <joint joint="gust_left_armature" coef="0.0103574"/>
-      <joint joint="aileron_left_armature" coef="0.0349023"/>
-      <joint joint="gust_right_armature" coef="-0.0103574"/>
-      <joint joint="aileron_right_armature" coef="-0.0349023"/>
+    <fixed name="modal_damper_bending_1_asym" damping="9.85837" springlength="0">
+      <joint joint="susp_y" coef="-0.0438533"/>
+      <joint joint="susp_roll" coef="0.0930747"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.148201"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.291645"/>
+      <joint joint="wing_left_1_bending" coef="-0.321719"/>
+      <joint joint="wing_left_2_bending" coef="-0.287511"/>
+      <joint joint="wing_left_3_bending" coef="-0.250303"/>
+      <joint joint="wing_left_4_bending" coef="-0.210482"/>
+      <joint joint="wing_left_5_bending" coef="-0.168953"/>
+      <joint joint="wing_left_6_bending" coef="-0.127558"/>
+      <joint joint="wing_left_7_bending" coef="-0.0882129"/>
+      <joint joint="wing_left_8_bending" coef="-0.0533057"/>
+      <joint joint="wing_left_9_bending" coef="-0.0252953"/>
+      <joint joint="wing_left_10_bending" coef="-0.0067191"/>
+      <joint joint="wing_right_1_bending" coef="-0.321719"/>
+      <joint joint="wing_right_2_bending" coef="-0.287511"/>
+      <joint joint="wing_right_3_bending" coef="-0.25031"/>
+      <joint joint="wing_right_4_bending" coef="-0.210473"/>
+      <joint joint="wing_right_5_bending" coef="-0.168952"/>
+      <joint joint="wing_right_6_bending" coef="-0.127559"/>
+      <joint joint="wing_right_7_bending" coef="-0.0882134"/>
+      <joint joint="wing_right_8_bending" coef="-0.0533051"/>
+      <joint joint="wing_right_9_bending" coef="-0.0252952"/>
+      <joint joint="wing_right_10_bending" coef="-0.00671902"/>
+      <joint joint="gust_left_armature" coef="-0.0103568"/>
+      <joint joint="aileron_left_armature" coef="-0.0349008"/>
+      <joint joint="gust_right_armature" coef="0.0103568"/>
+      <joint joint="aileron_right_armature" coef="0.0349008"/>
     </fixed>
-    <fixed name="modal_damper_torsion_1_sym" damping="9.79293" springlength="0">
-      <joint joint="susp_z" coef="-0.0407728"/>
+    <fixed name="modal_damper_torsion_1_sym" damping="9.79292" springlength="0">
+      <joint joint="susp_z" coef="-0.040773"/>
       <joint joint="susp_pitch" coef="-0.021213"/>
-      <joint joint="fuselage_fwd_1_bending" coef="-0.0505858"/>
-      <joint joint="fuselage_fwd_2_bending" coef="-0.0227435"/>
-      <joint joint="fuselage_aft_1_bending" coef="-0.158205"/>
-      <joint joint="fuselage_aft_2_bending" coef="-0.068558"/>
-      <joint joint="fuselage_wing_mount_heave" coef="-0.105978"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.0505856"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.0227526"/>
+      <joint joint="fuselage_aft_1_bending" coef="-0.158206"/>
+      <joint joint="fuselage_aft_2_bending" coef="-0.0685583"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-0.105974"/>
       <joint joint="fuselage_wing_mount_pitch" coef="0.335629"/>
-      <joint joint="wing_left_1_bending" coef="-0.0226376"/>
+      <joint joint="wing_left_1_bending" coef="-0.0226369"/>
       <joint joint="wing_left_1_torsion" coef="0.159423"/>
-      <joint joint="wing_left_2_bending" coef="-0.0193134"/>
+      <joint joint="wing_left_2_bending" coef="-0.0193128"/>
       <joint joint="wing_left_2_torsion" coef="0.155067"/>
-      <joint joint="wing_left_3_bending" coef="-0.0160198"/>
+      <joint joint="wing_left_3_bending" coef="-0.0160202"/>
       <joint joint="wing_left_3_torsion" coef="0.147567"/>
-      <joint joint="wing_left_4_bending" coef="-0.0128183"/>
+      <joint joint="wing_left_4_bending" coef="-0.0128197"/>
       <joint joint="wing_left_4_torsion" coef="0.136987"/>
-      <joint joint="wing_left_5_bending" coef="-0.00979421"/>
+      <joint joint="wing_left_5_bending" coef="-0.00979387"/>
       <joint joint="wing_left_5_torsion" coef="0.123464"/>
-      <joint joint="wing_left_6_bending" coef="-0.0070419"/>
+      <joint joint="wing_left_6_bending" coef="-0.00704117"/>
       <joint joint="wing_left_6_torsion" coef="0.107216"/>
-      <joint joint="wing_left_7_bending" coef="-0.00465122"/>
+      <joint joint="wing_left_7_bending" coef="-0.00465096"/>
       <joint joint="wing_left_7_torsion" coef="0.0885458"/>
       <joint joint="wing_left_8_torsion" coef="0.0679285"/>
       <joint joint="wing_left_9_torsion" coef="0.0458551"/>
       <joint joint="wing_left_10_torsion" coef="0.0229097"/>
-      <joint joint="wing_right_1_bending" coef="0.0226376"/>
+      <joint joint="wing_right_1_bending" coef="0.0226368"/>
       <joint joint="wing_right_1_torsion" coef="0.159423"/>
-      <joint joint="wing_right_2_bending" coef="0.0193134"/>
+      <joint joint="wing_right_2_bending" coef="0.0193127"/>
       <joint joint="wing_right_2_torsion" coef="0.155067"/>
-      <joint joint="wing_right_3_bending" coef="0.0160198"/>
+      <joint joint="wing_right_3_bending" coef="0.0160205"/>
       <joint joint="wing_right_3_torsion" coef="0.147567"/>
-      <joint joint="wing_right_4_bending" coef="0.0128183"/>
+      <joint joint="wing_right_4_bending" coef="0.0128195"/>
       <joint joint="wing_right_4_torsion" coef="0.136987"/>
-      <joint joint="wing_right_5_bending" coef="0.00979421"/>
+      <joint joint="wing_right_5_bending" coef="0.00979384"/>
       <joint joint="wing_right_5_torsion" coef="0.123464"/>
-      <joint joint="wing_right_6_bending" coef="0.0070419"/>
+      <joint joint="wing_right_6_bending" coef="0.00704113"/>
       <joint joint="wing_right_6_torsion" coef="0.107216"/>
-      <joint joint="wing_right_7_bending" coef="0.00465122"/>
+      <joint joint="wing_right_7_bending" coef="0.00465091"/>
       <joint joint="wing_right_7_torsion" coef="0.0885458"/>
       <joint joint="wing_right_8_torsion" coef="0.0679285"/>
       <joint joint="wing_right_9_torsion" coef="0.0458551"/>
@@ -504,119 +504,119 @@
       <joint joint="gust_left_armature" coef="-0.0283127"/>
       <joint joint="aileron_left_armature" coef="0.0490928"/>
       <joint joint="gust_right_armature" coef="-0.0283127"/>
-      <joint joint="aileron_right_armature" coef="0.0490928"/>
+      <joint joint="aileron_right_armature" coef="0.0490929"/>
     </fixed>
     <fixed name="modal_damper_torsion_1_asym" damping="10.4043" springlength="0">
-      <joint joint="susp_roll" coef="-0.0401552"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="0.00424928"/>
-      <joint joint="fuselage_aft_1_torsion" coef="0.0100079"/>
-      <joint joint="wing_left_1_bending" coef="-0.0244556"/>
+      <joint joint="susp_roll" coef="-0.0401555"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.0042485"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.0100063"/>
+      <joint joint="wing_left_1_bending" coef="-0.0244539"/>
       <joint joint="wing_left_1_torsion" coef="0.15391"/>
-      <joint joint="wing_left_2_bending" coef="-0.0211828"/>
+      <joint joint="wing_left_2_bending" coef="-0.0211814"/>
       <joint joint="wing_left_2_torsion" coef="0.152131"/>
-      <joint joint="wing_left_3_bending" coef="-0.0178473"/>
+      <joint joint="wing_left_3_bending" coef="-0.0178476"/>
       <joint joint="wing_left_3_torsion" coef="0.146765"/>
-      <joint joint="wing_left_4_bending" coef="-0.0145084"/>
+      <joint joint="wing_left_4_bending" coef="-0.0145107"/>
       <joint joint="wing_left_4_torsion" coef="0.137835"/>
-      <joint joint="wing_left_5_bending" coef="-0.0112621"/>
+      <joint joint="wing_left_5_bending" coef="-0.0112613"/>
       <joint joint="wing_left_5_torsion" coef="0.125458"/>
-      <joint joint="wing_left_6_bending" coef="-0.00822456"/>
+      <joint joint="wing_left_6_bending" coef="-0.00822375"/>
       <joint joint="wing_left_6_torsion" coef="0.10985"/>
-      <joint joint="wing_left_7_bending" coef="-0.0055154"/>
+      <joint joint="wing_left_7_bending" coef="-0.00551492"/>
       <joint joint="wing_left_7_torsion" coef="0.091335"/>
-      <joint joint="wing_left_8_bending" coef="-0.00324402"/>
+      <joint joint="wing_left_8_bending" coef="-0.00324378"/>
       <joint joint="wing_left_8_torsion" coef="0.0704445"/>
       <joint joint="wing_left_9_torsion" coef="0.0477407"/>
       <joint joint="wing_left_10_torsion" coef="0.0239036"/>
-      <joint joint="wing_right_1_bending" coef="-0.0244556"/>
+      <joint joint="wing_right_1_bending" coef="-0.0244539"/>
       <joint joint="wing_right_1_torsion" coef="-0.15391"/>
-      <joint joint="wing_right_2_bending" coef="-0.0211828"/>
+      <joint joint="wing_right_2_bending" coef="-0.0211814"/>
       <joint joint="wing_right_2_torsion" coef="-0.152131"/>
-      <joint joint="wing_right_3_bending" coef="-0.0178473"/>
+      <joint joint="wing_right_3_bending" coef="-0.017848"/>
       <joint joint="wing_right_3_torsion" coef="-0.146765"/>
-      <joint joint="wing_right_4_bending" coef="-0.0145084"/>
+      <joint joint="wing_right_4_bending" coef="-0.0145103"/>
       <joint joint="wing_right_4_torsion" coef="-0.137835"/>
-      <joint joint="wing_right_5_bending" coef="-0.0112621"/>
+      <joint joint="wing_right_5_bending" coef="-0.0112613"/>
       <joint joint="wing_right_5_torsion" coef="-0.125458"/>
-      <joint joint="wing_right_6_bending" coef="-0.00822456"/>
+      <joint joint="wing_right_6_bending" coef="-0.00822372"/>
       <joint joint="wing_right_6_torsion" coef="-0.10985"/>
-      <joint joint="wing_right_7_bending" coef="-0.0055154"/>
+      <joint joint="wing_right_7_bending" coef="-0.00551488"/>
       <joint joint="wing_right_7_torsion" coef="-0.091335"/>
-      <joint joint="wing_right_8_bending" coef="-0.00324402"/>
+      <joint joint="wing_right_8_bending" coef="-0.00324376"/>
       <joint joint="wing_right_8_torsion" coef="-0.0704445"/>
       <joint joint="wing_right_9_torsion" coef="-0.0477407"/>
       <joint joint="wing_right_10_torsion" coef="-0.0239036"/>
-      <joint joint="gust_left_armature" coef="-0.0280432"/>
-      <joint joint="aileron_left_armature" coef="0.0508029"/>
-      <joint joint="gust_right_armature" coef="0.0280432"/>
-      <joint joint="aileron_right_armature" coef="-0.0508029"/>
+      <joint joint="gust_left_armature" coef="-0.0280431"/>
+      <joint joint="aileron_left_armature" coef="0.050803"/>
+      <joint joint="gust_right_armature" coef="0.0280431"/>
+      <joint joint="aileron_right_armature" coef="-0.050803"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_sym" damping="3.31159" springlength="0">
-      <joint joint="susp_z" coef="-0.0507132"/>
-      <joint joint="fuselage_fwd_1_bending" coef="0.178818"/>
-      <joint joint="fuselage_fwd_2_bending" coef="0.0786137"/>
-      <joint joint="fuselage_aft_1_bending" coef="-0.372962"/>
-      <joint joint="fuselage_aft_2_bending" coef="-0.15664"/>
-      <joint joint="fuselage_wing_mount_heave" coef="2.0578"/>
-      <joint joint="wing_left_1_bending" coef="0.0701829"/>
-      <joint joint="wing_left_2_bending" coef="0.0283903"/>
-      <joint joint="wing_left_4_bending" coef="-0.0317255"/>
-      <joint joint="wing_left_5_bending" coef="-0.0471103"/>
-      <joint joint="wing_left_6_bending" coef="-0.0517584"/>
-      <joint joint="wing_left_7_bending" coef="-0.0466324"/>
-      <joint joint="wing_left_8_bending" coef="-0.0343398"/>
-      <joint joint="wing_right_1_bending" coef="-0.0701829"/>
-      <joint joint="wing_right_2_bending" coef="-0.0283903"/>
-      <joint joint="wing_right_4_bending" coef="0.0317255"/>
-      <joint joint="wing_right_5_bending" coef="0.0471103"/>
-      <joint joint="wing_right_6_bending" coef="0.0517584"/>
-      <joint joint="wing_right_7_bending" coef="0.0466324"/>
-      <joint joint="wing_right_8_bending" coef="0.0343398"/>
-      <joint joint="gust_left_armature" coef="0.0289055"/>
-      <joint joint="gust_right_armature" coef="0.0289055"/>
+    <fixed name="modal_damper_bending_2_sym" damping="3.31127" springlength="0">
+      <joint joint="susp_z" coef="0.0507311"/>
+      <joint joint="fuselage_fwd_1_bending" coef="-0.178769"/>
+      <joint joint="fuselage_fwd_2_bending" coef="-0.078717"/>
+      <joint joint="fuselage_aft_1_bending" coef="0.372866"/>
+      <joint joint="fuselage_aft_2_bending" coef="0.156599"/>
+      <joint joint="fuselage_wing_mount_heave" coef="-2.0573"/>
+      <joint joint="wing_left_1_bending" coef="-0.0702217"/>
+      <joint joint="wing_left_2_bending" coef="-0.0284298"/>
+      <joint joint="wing_left_4_bending" coef="0.0318045"/>
+      <joint joint="wing_left_5_bending" coef="0.0470857"/>
+      <joint joint="wing_left_6_bending" coef="0.0518148"/>
+      <joint joint="wing_left_7_bending" coef="0.0466304"/>
+      <joint joint="wing_left_8_bending" coef="0.0343759"/>
+      <joint joint="wing_right_1_bending" coef="0.0702196"/>
+      <joint joint="wing_right_2_bending" coef="0.028428"/>
+      <joint joint="wing_right_4_bending" coef="-0.0317942"/>
+      <joint joint="wing_right_5_bending" coef="-0.0470868"/>
+      <joint joint="wing_right_6_bending" coef="-0.0518188"/>
+      <joint joint="wing_right_7_bending" coef="-0.0466351"/>
+      <joint joint="wing_right_8_bending" coef="-0.034373"/>
+      <joint joint="gust_left_armature" coef="-0.0289083"/>
+      <joint joint="gust_right_armature" coef="-0.0289087"/>
     </fixed>
-    <fixed name="modal_damper_bending_2_asym" damping="3.00961" springlength="0">
-      <joint joint="susp_roll" coef="0.0424203"/>
-      <joint joint="fuselage_fwd_1_torsion" coef="0.0458768"/>
-      <joint joint="fuselage_aft_1_torsion" coef="0.252969"/>
-      <joint joint="wing_left_1_bending" coef="-0.0752068"/>
-      <joint joint="wing_left_2_bending" coef="-0.0399658"/>
-      <joint joint="wing_left_2_torsion" coef="-0.0025463"/>
-      <joint joint="wing_left_3_bending" coef="-0.00601127"/>
-      <joint joint="wing_left_3_torsion" coef="-0.00288839"/>
-      <joint joint="wing_left_4_bending" coef="0.0233368"/>
-      <joint joint="wing_left_4_torsion" coef="-0.0033768"/>
-      <joint joint="wing_left_5_bending" coef="0.0443124"/>
-      <joint joint="wing_left_5_torsion" coef="-0.00395557"/>
-      <joint joint="wing_left_6_bending" coef="0.0541284"/>
-      <joint joint="wing_left_6_torsion" coef="-0.00455047"/>
-      <joint joint="wing_left_7_bending" coef="0.05208"/>
-      <joint joint="wing_left_7_torsion" coef="-0.00507747"/>
-      <joint joint="wing_left_8_bending" coef="0.0401423"/>
-      <joint joint="wing_left_8_torsion" coef="-0.00479315"/>
-      <joint joint="wing_left_9_bending" coef="0.0229245"/>
-      <joint joint="wing_left_9_torsion" coef="-0.00372057"/>
-      <joint joint="wing_left_10_bending" coef="0.00701844"/>
-      <joint joint="wing_right_1_bending" coef="-0.0752068"/>
-      <joint joint="wing_right_2_bending" coef="-0.0399658"/>
-      <joint joint="wing_right_2_torsion" coef="0.0025463"/>
-      <joint joint="wing_right_3_bending" coef="-0.00601127"/>
-      <joint joint="wing_right_3_torsion" coef="0.00288839"/>
-      <joint joint="wing_right_4_bending" coef="0.0233368"/>
-      <joint joint="wing_right_4_torsion" coef="0.0033768"/>
-      <joint joint="wing_right_5_bending" coef="0.0443124"/>
-      <joint joint="wing_right_5_torsion" coef="0.00395557"/>
-      <joint joint="wing_right_6_bending" coef="0.0541284"/>
-      <joint joint="wing_right_6_torsion" coef="0.00455047"/>
-      <joint joint="wing_right_7_bending" coef="0.05208"/>
-      <joint joint="wing_right_7_torsion" coef="0.00507747"/>
-      <joint joint="wing_right_8_bending" coef="0.0401423"/>
-      <joint joint="wing_right_8_torsion" coef="0.00479315"/>
-      <joint joint="wing_right_9_bending" coef="0.0229245"/>
-      <joint joint="wing_right_9_torsion" coef="0.00372057"/>
-      <joint joint="wing_right_10_bending" coef="0.00701844"/>
-      <joint joint="gust_left_armature" coef="-0.0391199"/>
-      <joint joint="gust_right_armature" coef="0.0391199"/>
+    <fixed name="modal_damper_bending_2_asym" damping="3.01003" springlength="0">
+      <joint joint="susp_roll" coef="0.0424087"/>
+      <joint joint="fuselage_fwd_1_torsion" coef="0.0459219"/>
+      <joint joint="fuselage_aft_1_torsion" coef="0.252721"/>
+      <joint joint="wing_left_1_bending" coef="-0.075229"/>
+      <joint joint="wing_left_2_bending" coef="-0.0399974"/>
+      <joint joint="wing_left_2_torsion" coef="-0.00255217"/>
+      <joint joint="wing_left_3_bending" coef="-0.00607362"/>
+      <joint joint="wing_left_3_torsion" coef="-0.00289259"/>
+      <joint joint="wing_left_4_bending" coef="0.0233948"/>
+      <joint joint="wing_left_4_torsion" coef="-0.00337852"/>
+      <joint joint="wing_left_5_bending" coef="0.0442694"/>
+      <joint joint="wing_left_5_torsion" coef="-0.00395434"/>
+      <joint joint="wing_left_6_bending" coef="0.0542056"/>
+      <joint joint="wing_left_6_torsion" coef="-0.00454628"/>
+      <joint joint="wing_left_7_bending" coef="0.0520652"/>
+      <joint joint="wing_left_7_torsion" coef="-0.00507081"/>
+      <joint joint="wing_left_8_bending" coef="0.0401969"/>
+      <joint joint="wing_left_8_torsion" coef="-0.00478573"/>
+      <joint joint="wing_left_9_bending" coef="0.022914"/>
+      <joint joint="wing_left_9_torsion" coef="-0.00371428"/>
+      <joint joint="wing_left_10_bending" coef="0.00707371"/>
+      <joint joint="wing_right_1_bending" coef="-0.0752255"/>
+      <joint joint="wing_right_2_bending" coef="-0.0399949"/>
+      <joint joint="wing_right_2_torsion" coef="0.00255238"/>
+      <joint joint="wing_right_3_bending" coef="-0.00607872"/>
+      <joint joint="wing_right_3_torsion" coef="0.00289281"/>
+      <joint joint="wing_right_4_bending" coef="0.023386"/>
+      <joint joint="wing_right_4_torsion" coef="0.00337876"/>
+      <joint joint="wing_right_5_bending" coef="0.0442714"/>
+      <joint joint="wing_right_5_torsion" coef="0.00395458"/>
+      <joint joint="wing_right_6_bending" coef="0.0542124"/>
+      <joint joint="wing_right_6_torsion" coef="0.00454652"/>
+      <joint joint="wing_right_7_bending" coef="0.0520736"/>
+      <joint joint="wing_right_7_torsion" coef="0.00507105"/>
+      <joint joint="wing_right_8_bending" coef="0.0401921"/>
+      <joint joint="wing_right_8_torsion" coef="0.00478594"/>
+      <joint joint="wing_right_9_bending" coef="0.0229147"/>
+      <joint joint="wing_right_9_torsion" coef="0.00371444"/>
+      <joint joint="wing_right_10_bending" coef="0.00707262"/>
+      <joint joint="gust_left_armature" coef="-0.0391056"/>
+      <joint joint="gust_right_armature" coef="0.0391072"/>
     </fixed>
   </tendon>
 
@@ -651,6 +651,6 @@
   </sensor>
 
   <keyframe>
-    <key name="equilibrium" qpos="-1.69426e-06 0 1.01976e-11 0 1.20305e-05 0 4.45682e-05 0 3.85881e-05 -0.000183452 0 -0.000151216 -0.000597655 -1.37628e-05 -0.00409913 -8.22043e-06 -0.00713274 -1.77899e-05 -0.00606458 -1.92904e-05 -0.00500352 -2.09644e-05 -0.00396218 -2.28377e-05 -0.00295691 -2.49413e-05 -0.00203664 -9.55927e-05 -0.00123666 -0.000104977 -0.000568805 -0.000115632 -0.000155348 -1.07918e-12 0.00409913 -8.22043e-06 0.00713274 -1.77899e-05 0.00606458 -1.92904e-05 0.00500352 -2.09644e-05 0.00396218 -2.28377e-05 0.00295691 -2.49413e-05 0.00203664 -9.55927e-05 0.00123666 -0.000104977 0.000568805 -0.000115632 0.000155348 -1.07918e-12 -1.66069e-08 -2.70682e-08 -1.66069e-08 -2.70682e-08"/>
+    <key name="equilibrium" qpos="-1.69426e-06 0 1.01977e-11 0 1.20305e-05 0 4.45682e-05 0 3.85881e-05 -0.000183452 0 -0.000151216 -0.000597655 -1.37628e-05 -0.00409913 -8.22043e-06 -0.00713274 -1.77899e-05 -0.00606458 -1.92904e-05 -0.00500352 -2.09644e-05 -0.00396218 -2.28377e-05 -0.00295691 -2.49413e-05 -0.00203664 -9.55927e-05 -0.00123666 -0.000104977 -0.000568805 -0.000115632 -0.000155348 -1.07918e-12 0.00409913 -8.22043e-06 0.00713274 -1.77899e-05 0.00606458 -1.92904e-05 0.00500352 -2.09644e-05 0.00396218 -2.28377e-05 0.00295691 -2.49413e-05 0.00203664 -9.55927e-05 0.00123666 -0.000104977 0.000568805 -0.000115632 0.000155348 -1.07918e-12 -1.66069e-08 -2.70682e-08 -1.66069e-08 -2.70682e-08"/>
   </keyframe>
 </mujoco>

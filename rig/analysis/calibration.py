@@ -18,7 +18,7 @@ import scipy.optimize
 
 from rig.model import linear, modal
 from rig.model.article import build_spec
-from rig.model.build import set_rest_lengths, check_step_stability
+from rig.model.build import add_selective_armature, check_step_stability, set_rest_lengths
 from rig.model.configurations import Configuration, ConfigurationError, Sandbag, chord_at, describe_sandbags, validate
 from rig.model.params import ParameterError, Parameters
 from rig.model.reference import MODE_NAMES, measured_frequencies_hz
@@ -70,7 +70,12 @@ def _survey_and_hang(params: Parameters, config: Configuration, wing_segments: i
     spec, _, _ = build_spec(params, config, wing_segments)
     cg = set_rest_lengths(spec, params)
     model = spec.compile()
-    modes = modal.normal_modes(model, linear.equilibrium(model, np.zeros(model.nq)))
+    q = linear.equilibrium(model, np.zeros(model.nq))
+    if stepped and params["simulation"]["mass_scaling"]:
+        # as the builder: the rig steps the mass-scaled article (armature carries no weight, so
+        # the equilibrium stands); a convergence study, never stepped, needs none
+        model = add_selective_armature(spec, model, q)
+    modes = modal.normal_modes(model, q)
     if stepped:  # a trial the rig could not step is no fit (a convergence study need not step)
         check_step_stability(modes, model.opt.timestep)
     return modes, float(abs(cg[0]) / params["suspension"]["leg_x"])

@@ -2,8 +2,8 @@
 
 Every candidate is the article of one configuration stepped some other way: a solver or Jacobian
 setting, disable flags, sensors evaluated only where the DAQ reads them, fewer modal-damper
-wraps, another integrator, a longer step, or a longer step with selective mass scaling
-(``rig.model.mass_scaling``). For each, in one process and interleaved (so the
+wraps, another integrator, or the article without selective mass scaling
+(``rig.model.mass_scaling``) at 0.25 ms (the default before mass scaling) or stepped at 0.5 ms. For each, in one process and interleaved (so the
 machine's other load falls on all of them alike):
 
 - speed: CPU time per 0.25 ms of simulated time (``time.process_time``, the least disturbed by
@@ -19,8 +19,8 @@ machine's other load falls on all of them alike):
   (the rig's own model), against the committed setting's, as the largest difference over the
   largest response.
 
-The committed setting is the parameter file's: Euler at 0.25 ms, Newton without warmstart,
-MuJoCo's automatic (dense, nv < 60) Jacobian, modal dampers thinned at 1 %. ``rollout_threads`` measures ``mujoco.rollout`` with several runs per
+The committed setting is the parameter file's: selective mass scaling, Euler at 0.5 ms, Newton
+without warmstart, MuJoCo's automatic (dense, nv < 60) Jacobian, modal dampers thinned at 1 %. ``rollout_threads`` measures ``mujoco.rollout`` with several runs per
 call on one and on several threads (wall time; identical results).
 """
 
@@ -54,12 +54,13 @@ class Candidate:
     wing_segments: int | None = None
 
 
-# rig.model.mass_scaling's armature on the stiffest joints, built for a 0.5 ms step (the builder
-# checks the step and tunes the modal dampers on the scaled model).
-MASS_SCALED_HALF_MS = {("simulation", "mass_scaling"): 1, ("simulation", "timestep"): 0.0005}
+# The comparison setting: the article without mass scaling at a 0.25 ms step (the default before
+# the mass-scaling default); the builder tunes the modal dampers at that step. Candidates that
+# step it at 0.5 ms override only the step (``options``), on the article built at 0.25 ms.
+UNSCALED_QUARTER_MS = {("simulation", "mass_scaling"): 0, ("simulation", "timestep"): 0.00025}
 
 CANDIDATES = (
-    Candidate("committed: Euler 0.25 ms, Newton, auto (dense) Jacobian, no warmstart", {}, {}),
+    Candidate("committed: selective mass scaling, Euler 0.5 ms, Newton, auto (dense) Jacobian, no warmstart", {}, {}),
     Candidate("warmstart on (before)", {"enable": D.mjDSBL_WARMSTART}, {}),
     Candidate("sparse Jacobian", {"jacobian": mujoco.mjtJacobian.mjJAC_SPARSE}, {}),
     Candidate("solver CG", {"solver": mujoco.mjtSolver.mjSOL_CG}, {}),
@@ -71,13 +72,16 @@ CANDIDATES = (
     Candidate("sensors on each sample's last substep only (the per-sample loop's)", {}, {}, sensors_last=True),
     Candidate("modal dampers thinned at 3 % (was 1 %)", {}, {("simulation", "modal_damper_floor"): 0.03}),
     Candidate("modal dampers thinned at 5 %", {}, {("simulation", "modal_damper_floor"): 0.05}),
-    Candidate("implicitfast 0.25 ms", {"integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}, {}),
-    Candidate("Euler 0.5 ms", {"timestep": 0.0005}, {}),
-    Candidate("implicitfast 0.5 ms", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}, {}),
-    Candidate("discrete 0.5 ms (implicit stiffness)", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_DISCRETE}, {}),
-    Candidate("8 wing segments (not recalibrated), 0.25 ms", {}, {}, wing_segments=8),
-    Candidate("selective mass scaling, Euler 0.5 ms", {}, MASS_SCALED_HALF_MS),
-    Candidate("selective mass scaling, Euler 0.5 ms, eulerdamp off", {"disable": D.mjDSBL_EULERDAMP}, MASS_SCALED_HALF_MS),
+    Candidate("implicitfast 0.5 ms, mass-scaled", {"integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}, {}),
+    Candidate("unscaled, Euler 0.25 ms (the default before mass scaling)", {}, UNSCALED_QUARTER_MS),
+    Candidate("unscaled, Euler 0.25 ms, eulerdamp off", {"disable": D.mjDSBL_EULERDAMP}, UNSCALED_QUARTER_MS),
+    Candidate("unscaled, implicitfast 0.25 ms", {"integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}, UNSCALED_QUARTER_MS),
+    Candidate("unscaled, Euler 0.5 ms", {"timestep": 0.0005}, UNSCALED_QUARTER_MS),
+    Candidate("unscaled, implicitfast 0.5 ms", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_IMPLICITFAST},
+              UNSCALED_QUARTER_MS),
+    Candidate("unscaled, discrete 0.5 ms (implicit stiffness)", {"timestep": 0.0005, "integrator": mujoco.mjtIntegrator.mjINT_DISCRETE},
+              UNSCALED_QUARTER_MS),
+    Candidate("unscaled, 8 wing segments (not recalibrated), 0.25 ms", {}, UNSCALED_QUARTER_MS, wing_segments=8),
 )
 
 

@@ -1,7 +1,7 @@
 """The rig's 500 Hz DAQ loop: drive volts out, accelerometer, force-gauge and encoder volts in.
 
 One sample k covers physics time [t_k, t_k+1), t_k = k / 500 s, split into the article's physics
-substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of each sample the loop
+substeps (0.5 ms -> 4 substeps with the parameter file's mass-scaled step; 0.25 ms -> 8 unscaled). At the start of each sample the loop
 
 1. reads the sensors (ADXL203 accelerometers through the DAQ's 16-bit converter, converted to
    in/s^2 by the accelerometer calibration after the tare; force gauges; encoders),
@@ -9,7 +9,7 @@ substeps (0.25 ms -> 8 substeps with the parameter file's step). At the start of
    function of what was just measured), control volts on the aileron pair from an optional
    discrete-time controller,
 3. writes the outputs ``delay_s`` after the inputs they were computed from (default
-   ``rig.hardware.daq.COMPUTE_DELAY_S``, one physics step at the parameter file's step; a delay
+   ``rig.hardware.daq.COMPUTE_DELAY_S``, 0.25 ms: half of the parameter file's 0.5 ms step; a delay
    between two steps gives that step the mean force: the real-time target writes its result in the
    same tick, after its execution time), each held until the next is written (zero-order hold),
 4. converts volts to voice-coil force with the drive chain and steps the physics.

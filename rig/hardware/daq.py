@@ -26,7 +26,7 @@ CONTROL_AO = (1, 3)
 # order 0.1 ms: the PCI-6229 multiplexes its inputs through one converter at 250 kS/s (4 us a
 # channel, 8 analog channels with the force gauges: 32 us), a 40-state controller is a few
 # microseconds, and the four outputs' update and settling are microseconds more. The rig models
-# it as 0.25 ms (one physics step with the parameter file's step), which bounds that estimate from
+# it as 0.25 ms (half of the parameter file's 0.5 ms physics step), which bounds that estimate from
 # above; at a longer step the loop gives the step in which it falls the mean force. Status: derived from how the target
 # executes (Callahan 2019: Simulink Real-Time, PCI-6229, 500 Hz); the thesis does not publish a
 # measured task execution time. Earlier versions wrote the output one full sample late.

@@ -4,13 +4,13 @@ The scene (``build_stand_spec``, exported to models/calibration_stand/stand.xml)
 armature on a vertical slide joint (mass, bearing damping and timestep from the article's
 parameter file) whose tip, the load cell's button, is held to ground by an equality
 ``connect`` constraint. A constraint rather than a stiff spring: the load cell is far stiffer
-than anything the 0.25 ms step could integrate explicitly, and a spring soft enough to be stable
+than anything the physics step (0.25-0.5 ms) could integrate explicitly, and a spring soft enough to be stable
 would put a resonance near 200 Hz, inside the test band. MuJoCo's ``force`` sensor at the
 button reads the constraint force (tension and compression, N; +z = the coil pushing up).
 
 The procedure (Callahan 2019): for each actuator, sine drives of amplitude 0.5..5.0 V in 0.5 V
 steps at 0 (DC), 1, 5, 10, 50, 75, 100 and 200 Hz, sampled by the 500 Hz DAQ (each output sample
-held over the eight 0.25 ms physics substeps, the DriveChain stepped at the physics step so the
+held over the physics substeps (four of the parameter file's 0.5 ms step), the DriveChain stepped at the physics step so the
 amplifier's current settles within the sample as it would), the load cell read at 500 Hz
 (at the end of each sample interval: the phase includes the DAQ's one-sample output-to-input
 delay) with noise, tared over

@@ -34,11 +34,12 @@ def test_physics_hook_called_per_step_or_per_sample_and_changes_nothing_by_itsel
     volts = np.zeros((50, 2))
     volts[:, 0] = 0.5
     base = experiment.Rig(article).run(volts, seed=2, rollout=False)
-    for every, stride in ((True, 1), (False, 8)):
+    substeps = experiment.Rig(article).substeps  # physics steps per 500 Hz sample (the parameter file's step)
+    for every, stride in ((True, 1), (False, substeps)):
         hook = Recorder(every)
         r = experiment.Rig(article, physics_hook=hook, tare_s=0.02).run(volts, seed=2)
         assert r.metadata["path"] == "loop" and r.status == "ok" and hook.resets == 1
-        n_steps = (10 + 50) * 8
+        n_steps = (10 + 50) * substeps
         assert hook.calls == list(range(0, n_steps, stride))
     # A hook that adds nothing gives the per-sample loop's data exactly.
     same = experiment.Rig(article, physics_hook=Recorder()).run(volts, seed=2)
@@ -540,8 +541,10 @@ def test_midpoint_hold_equals_the_samples_mean_load_to_second_order(tunnel_model
         assert 1.9 < hi[hold][0] / lo[hold][0] < 2.1 and lo[hold][0] > lo["midpoint"][0], (hold, lo, hi)
     no_mass = dataclasses.replace(tm, G=tm.G * (np.arange(len(tm.G)) != 2)[:, None, None])
     delay = _held_load_errors(nominal, no_mass, rho, U, 2 * np.pi * 2.5, ("step", "sample"))
-    assert delay["sample"][0] == pytest.approx(wH / 2, rel=0.05) and delay["step"][0] == pytest.approx(wH / 16, rel=0.05)
-    assert 0 < tunnel.apparent_mass_ratio(tm, rho) < tunnel.midpoint_mass_bound(8) == pytest.approx(1 / 2.25)
+    substeps = experiment.Rig(nominal).substeps  # H = substeps x h
+    assert delay["sample"][0] == pytest.approx(wH / 2, rel=0.05) and delay["step"][0] == pytest.approx(wH / (2 * substeps), rel=0.05)
+    assert 0 < tunnel.apparent_mass_ratio(tm, rho) < tunnel.midpoint_mass_bound(substeps)
+    assert tunnel.midpoint_mass_bound(8) == pytest.approx(1 / 2.25) and tunnel.midpoint_mass_bound(4) == pytest.approx(1 / 2.5)
 
 
 def test_the_load_hold_is_a_recorded_parameter_checked_before_any_work(tunnel_model, prm, tmp_path):

@@ -29,9 +29,12 @@ def _radius(plant, dc):
 
 
 def test_bag_mass_matrix_is_mujocos_mass_matrix_difference(surveyed, families):
-    """dM_c, from the bags' boxes alone, is what MuJoCo's own mass matrix of configuration 3 gains at q0."""
+    """dM_c, from the bags' boxes alone, is what MuJoCo's own mass matrix of configuration 3 gains at q0,
+    less the mass scaling's armature (a stepping device on the stiffest joints, chosen by the builder
+    for each configuration, not part of the bags)."""
     q0 = surveyed[0].article.qpos_eq
-    whole = linear.mass_matrix(surveyed[3].article.model, q0) - surveyed[0].modes.M
+    m3, m0 = surveyed[3].article.model, surveyed[0].article.model
+    whole = linear.mass_matrix(m3, q0) - surveyed[0].modes.M - np.diag(m3.dof_armature - m0.dof_armature)
     dM = families[3].dM
     assert np.max(np.abs(dM - whole)) < 1e-9 * np.max(np.abs(dM))
     assert np.min(np.linalg.eigvalsh(dM)) > -1e-12 * np.max(np.abs(dM))  # a mass: never negative kinetic energy

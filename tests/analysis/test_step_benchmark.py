@@ -9,7 +9,8 @@ def test_candidates_fidelity_supports_the_verdicts(prm):
     by_name = {c.name: c for c in sb.CANDIDATES}
     pick = [sb.CANDIDATES[0]] + [by_name[n] for n in (
         "warmstart on (before)", "sensors on each sample's last substep only (the per-sample loop's)",
-        "modal dampers thinned at 3 % (was 1 %)", "Euler 0.5 ms", "selective mass scaling, Euler 0.5 ms")]
+        "modal dampers thinned at 3 % (was 1 %)", "unscaled, Euler 0.5 ms",
+        "unscaled, Euler 0.25 ms (the default before mass scaling)")]
     rows = {r.name: r for r in sb.step_candidates(prm, 0, duration_s=0.1, repeat=1, candidates=pick)}
     first = rows[pick[0].name]
     assert first.ratio == 1.0 and first.frequency_change_pct == 0.0 and first.status == "ok"
@@ -19,10 +20,12 @@ def test_candidates_fidelity_supports_the_verdicts(prm):
     assert rows["sensors on each sample's last substep only (the per-sample loop's)"].response_difference == 0.0
     thin = rows["modal dampers thinned at 3 % (was 1 %)"]
     assert thin.wraps < first.wraps and thin.other_damping_change_pct > 10  # leaks onto the other modes
-    assert rows["Euler 0.5 ms"].status == "unstable" and rows["Euler 0.5 ms"].spectral_radius > 1
-    scaled = rows["selective mass scaling, Euler 0.5 ms"]
-    assert scaled.status == "ok" and scaled.frequency_change_pct < 0.1 and scaled.damping_error_pct < 0.2
-    assert scaled.other_damping_change_pct < 0.5 and scaled.response_difference < 0.05
+    # Without the armature a 0.5 ms step is unstable; the committed (mass-scaled 0.5 ms) setting
+    # and the unscaled 0.25 ms one agree to Euler's own discretisation error.
+    assert rows["unscaled, Euler 0.5 ms"].status == "unstable" and rows["unscaled, Euler 0.5 ms"].spectral_radius > 1
+    unscaled = rows["unscaled, Euler 0.25 ms (the default before mass scaling)"]
+    assert unscaled.status == "ok" and unscaled.frequency_change_pct < 0.1 and unscaled.damping_error_pct < 0.2
+    assert unscaled.other_damping_change_pct < 0.5 and unscaled.response_difference < 0.05
 
 
 def test_the_committed_setting_starts_the_solver_cold(prm, configs):

@@ -38,8 +38,11 @@ def test_rig_model_matches_mujoco_step(nominal, models):
         d.ctrl[aid] = 1.0
         mujoco.mj_step(m, d)
         sim[i] = (d.sensordata[sid] - y0) * mm.IN_PER_M
-    t = np.arange(1, n + 1) * m.opt.timestep
-    lin = np.asarray(control.forced_response(models["full"].ss(("aileron_left",)), t, np.ones_like(t)).outputs).T
+    # Euler's sampled response leads the continuous one by about half a physics step (its first-order
+    # timing error: 1.7 % of this comparison at 0.25 ms, 3.7 % at the mass-scaled 0.5 ms step, 0.5 % and
+    # 1.2 % with it taken out); the linear model is compared at t_i + h/2, where Euler's sample lies.
+    t = np.arange(2 * n) * (0.5 * m.opt.timestep)
+    lin = np.asarray(control.forced_response(models["full"].ss(("aileron_left",)), t, np.ones_like(t)).outputs).T[1::2]
     b, a = butter(4, 40 * 2 * m.opt.timestep)
     fs, fl = filtfilt(b, a, sim, axis=0), filtfilt(b, a, lin, axis=0)
     assert np.linalg.norm(fs - fl) / np.linalg.norm(fs) < 0.03

@@ -201,22 +201,26 @@ def test_computational_delay(rig):
         np.testing.assert_array_equal(drive[:late, 1], 0)
         np.testing.assert_allclose(drive[late:, 1], daq.quantize(g * y[:len(y) - late, 0]), atol=1e-12)
         np.testing.assert_allclose(drive[late:, 3], daq.quantize(g * y[:len(y) - late, 2]), atol=1e-12)
-    # The step in the disturbance reaches the coils in the sample it is commanded, one physics
-    # step into it: stepping MuJoCo by hand with the recorded forces, each switched on one
-    # substep into its sample, gives the recorded poses; switched on at the sample's start, not.
+    # The step in the disturbance reaches the coils in the sample it is commanded, the hardware's
+    # 0.25 ms into it (at the 0.5 ms step: half a physics step, that step taking the mean of the old
+    # and new force): stepping MuJoCo by hand with the recorded forces, each switched on as the
+    # rig's delay says, gives the recorded poses; switched on at the sample's start, not.
     k0 = int(np.argmax(volts[:, 0] > 0))
     run = rig.run(volts, seed=1)
     coil = run["coil_force_n"]
     assert r.n == 150 and np.all(coil[:k0, 0] == 0) and coil[k0, 0] > 0.5
-    forces = np.repeat(np.vstack([np.zeros((rig.n_tare, 4)), coil]), rig.substeps, axis=0)
-    for split, agrees in ((1, True), (0, False)):
+    assert (rig.delay_substeps + rig.delay_fraction) * h == pytest.approx(daq.COMPUTE_DELAY_S)
+    forces = np.vstack([np.zeros((rig.n_tare, 4)), coil])
+    for split, frac, agrees in ((rig.delay_substeps, rig.delay_fraction, True), (0, 0.0, False)):
         data = rig.article_data()
-        poses = []
-        for j, f in enumerate(np.vstack([np.zeros((split, 4)), forces])[:len(forces)]):
-            if j % rig.substeps == 0 and j // rig.substeps >= rig.n_tare:
+        poses, prev = [], np.zeros(4)
+        for s, f in enumerate(forces):
+            if s >= rig.n_tare:
                 poses.append(data.qpos.copy())
-            data.ctrl[rig.coil_ids] = f
-            mujoco.mj_step(rig.model, data)
+            for i in range(rig.substeps):
+                data.ctrl[rig.coil_ids] = prev if i < split else (frac * prev + (1.0 - frac) * f if i == split and frac else f)
+                mujoco.mj_step(rig.model, data)
+            prev = f
         poses = np.array(poses)[::rig.pose_every]
         assert np.allclose(poses, run.poses_qpos, atol=1e-8) == agrees, split
     loop = rig.run(volts, seed=1, rollout=False)  # the per-sample loop splits the sample alike
@@ -292,7 +296,8 @@ def test_bad_inputs_refused(rig):
         experiment.Rig(rig.article, delay_s=-0.001)
     with pytest.raises(experiment.RigInputError, match=r"computational delay of nan s: must be a non-negative number"):
         experiment.Rig(rig.article, delay_s=float("nan"))
-    assert experiment.Rig(rig.article, delay_s=1e-4).delay_fraction == pytest.approx(0.4)  # between two steps: the mean force
+    h = rig.model.opt.timestep
+    assert experiment.Rig(rig.article, delay_s=1e-4).delay_fraction == pytest.approx(1e-4 / h)  # within a step: the mean force
     with pytest.raises(experiment.RigInputError, match=r"force lookup 'linear': expected one of amplitude, deadzone-inverse"):
         experiment.Rig(rig.article, force_lookup="linear")
 

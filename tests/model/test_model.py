@@ -87,8 +87,9 @@ def test_every_mode_of_the_exported_mjcf_is_damped(nominal):
 def test_too_long_a_step_is_refused_before_simulating(prm, configs):
     from rig.model.build import StepStabilityError, build_article
 
+    # Without mass scaling (which would add armature until the step is stable), 1 ms is refused.
     with pytest.raises(StepStabilityError, match=r"physics step 0.001 s is too long"):
-        build_article(prm.replace({("simulation", "timestep"): 0.001}), configs[0])
+        build_article(prm.replace({("simulation", "timestep"): 0.001, ("simulation", "mass_scaling"): 0}), configs[0])
 
 
 def test_modal_dampers_are_sparse_explicitly_stable_and_on_target(nominal, prm, configs):
