@@ -26,8 +26,9 @@ while the real set is stabilisable. The robust law is found by the worst-case it
 robust design (alternating synthesis and worst-case analysis over a finite set of plants): the
 synthesis (``suppression.hinf``: its weights and delta channel) on the member whose open loop
 grows fastest at the design speed, then, while the closed loop grows at some member, again on
-the member whose closed loop grows fastest, at most ``MAX_DESIGNS`` syntheses, never twice on
-one member; the law is offered only if the closed loop decays at every member of the set
+the member whose closed loop grows fastest or, when that one was synthesised on already (two
+members trading places), on the next member in the open loop's order, at most ``MAX_DESIGNS``
+syntheses, never twice on one member; the law is offered only if the closed loop decays at every member of the set
 (``set_growth``), otherwise ``DesignLimitError``, as for a speed with no admissible controller.
 """
 
@@ -141,8 +142,9 @@ def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, 
     ``RobustDesign``). Raises ``DesignLimitError`` when no synthesis of the iteration is admissible
     or none decays at every member."""
     members = design.members(em)
-    at = _fastest({n: open_loop_growth(m, speed, density) for n, m in members.items()})
-    tried, last = [], None
+    open_loop = {n: open_loop_growth(m, speed, density) for n, m in members.items()}
+    order = sorted(open_loop, key=lambda n: -open_loop[n])  # stable: the first of equals first
+    at, tried, last = order[0], [], None
     while at is not None and len(tried) < MAX_DESIGNS:
         tried.append(at)
         try:
@@ -155,6 +157,6 @@ def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, 
         if g[worst] < 0:
             return law, RobustDesign(float(gamma), at, tuple(tried), g)
         last = f"grows at {g[worst]:+.3g} 1/s at the member {worst}"
-        at = None if worst in tried else worst
+        at = worst if worst not in tried else next((n for n in order if n not in tried), None)
     raise suppression.DesignLimitError(f"{name} at {speed:g} m/s: no design of the worst-case iteration (on "
                                        f"{'; then '.join(tried)}) decays at every member of the sandbag set: {last}")

@@ -69,7 +69,7 @@ LAW_VERDICT = ("burst sized to the floor, envelope verdict on-line and after; FS
 # A suite law's design revision, in its points' keys (a suite law's digest is its name): FS-Hinf
 # designed at the sandbag family's worst member (rig.aero.robust_suppression), the earlier law
 # FS-Hinf-nominal.
-LAW_DESIGN = {"FS-Hinf": "worst-case iteration over the frequency family and the bag set's repeated vertices, 4 syntheses"}
+LAW_DESIGN = {"FS-Hinf": "worst-case iteration over the frequency family and the bag set's repeated vertices, 4 syntheses, the open loop's order when two members trade places"}
 # How the dry tunnel's commands reach the stingers (rig.aero.law_on.law_force_lookup, the loop's
 # DeadzoneInverse.superposed): in the emulated points' keys, for the same reason.
 EMULATION_DRIVE = "deadzone inverse, gust commands superposed on the burst's drive"

@@ -81,8 +81,9 @@ def test_below_the_nominal_flutter_speed_fs_hinf_holds_the_heavy_aft_loading(des
 
 def test_fs_hinf_refuses_a_design_that_the_set_defeats(design, emulation_model, monkeypatch):
     """A law whose loop grows at a member is not offered (DesignLimitError, as a speed without an
-    admissible controller): here the synthesis replaced by the open loop's zero controller; the
-    iteration stops when its next member was tried already."""
+    admissible controller): here the synthesis replaced by the open loop's zero controller, whose
+    worst member is always the open loop's: the iteration then walks the open loop's order, each
+    member once, ``MAX_DESIGNS`` syntheses."""
     from rig.experiment import DiscreteController
 
     em, aero = emulation_model
@@ -91,7 +92,7 @@ def test_fs_hinf_refuses_a_design_that_the_set_defeats(design, emulation_model, 
     monkeypatch.setattr(S, "hinf", lambda *a, **k: (calls.append(a[0]) or zero, 1.0))
     with pytest.raises(S.DesignLimitError, match="no design of the worst-case iteration"):
         R.hinf_worst_case(em, V_DESIGN, aero["density"], design)
-    assert len(calls) == 1  # the zero law's worst member is the open loop's: tried already
+    assert len(calls) == R.MAX_DESIGNS and len({id(m) for m in calls}) == R.MAX_DESIGNS
 
 
 def test_the_suite_offers_both_hinf_laws_and_fs_hinf_needs_its_design_set(emulation_model):
