@@ -200,8 +200,11 @@ class Emulator:
     ``"ideal"`` (the four forces exactly, at the attachment sites) or ``"distributed"`` (the box
     forces everywhere, no reduction), the last two as the physics hook with the sample's timing;
     ``excitation_n`` (n, 2): the known gust excitation forces per experiment sample (N), fed to
-    the estimator's model; ``delay_substeps``: where in the sample an ideal force takes effect
-    (the loop's computational delay). ``commands`` keeps each sample's four forces (N).
+    the estimator's model; ``delay_substeps`` and ``delay_fraction``: where in the sample an ideal
+    force takes effect (the loop's computational delay, ``Rig.delay_substeps`` / ``delay_fraction``:
+    a delay inside a physics step gives that step the mean of the old and new force, as the rig's
+    drive does); ``substeps``: physics steps per sample (``Rig.substeps``). ``commands`` keeps each
+    sample's four forces (N).
 
     For ``state="estimate", apply="stingers"`` (the hardware path) a sample is one precomputed
     state-space update (``linear``, from ``linear_update``; the observer then only holds the
@@ -217,7 +220,7 @@ class Emulator:
 
     def __init__(self, em: EmulationModel, speed: float, density: float, *, match: str = "suspension", state: str = "estimate",
                  apply: str = "stingers", excitation_n: np.ndarray | None = None, delay_substeps: int = 1, substeps: int = 8,
-                 per_step: bool = False):
+                 per_step: bool = False, delay_fraction: float = 0.0):
         if state not in STATES or apply not in APPLY:
             raise ValueError(f"emulator state {state!r} / apply {apply!r}: expected {STATES} / {APPLY}")
         if em.Batt.shape[1] != len(STINGERS) and apply == "stingers":
@@ -244,7 +247,7 @@ class Emulator:
             raise ValueError(f"emulator excitation_n of shape {self.excitation.shape}: expected finite gust forces (n, 2) N")
         self.gust_cols = [STINGERS.index("gust_left"), STINGERS.index("gust_right")]
         self.every_substep = apply != "stingers"
-        self.delay_substeps, self.substeps = int(delay_substeps), int(substeps)
+        self.delay_substeps, self.substeps, self.delay_fraction = int(delay_substeps), int(substeps), float(delay_fraction)
         # Distributed: the box forces' generalised force per Roger term on the modal state.
         self.Gd = [tm.G[0], r * tm.G[1], r * r * tm.G[2], *tm.G[3:]]
         self.data = None
@@ -338,9 +341,7 @@ class Emulator:
     def apply(self, model, data, i: int) -> None:
         if self.apply_mode == "stingers":
             return
-        if i % self.substeps == self.delay_substeps % self.substeps:
-            self.current = self.pending
-        data.qfrc_applied[:] = self.current
+        self.current = _held(self, data, i)
 
     def hook_reset(self, model, data) -> None:
         self.data = data
@@ -387,8 +388,9 @@ class SampledHook:
 
     every_substep = True
 
-    def __init__(self, inner, delay_substeps: int = 1, substeps: int = 8):
+    def __init__(self, inner, delay_substeps: int = 1, substeps: int = 8, delay_fraction: float = 0.0):
         self.inner, self.delay_substeps, self.substeps = inner, int(delay_substeps), int(substeps)
+        self.delay_fraction = float(delay_fraction)
         self.name = f"sampled {getattr(inner, 'name', type(inner).__name__)}"
 
     def reset(self, model, data) -> None:
@@ -400,9 +402,21 @@ class SampledHook:
         if i % self.substeps == 0:
             self.inner.apply(model, data, i)
             self.pending = data.qfrc_applied.copy()
-        if i % self.substeps == self.delay_substeps % self.substeps:
-            self.current = self.pending
-        data.qfrc_applied[:] = self.current
+        self.current = _held(self, data, i)
+
+
+def _held(hook, data, i: int) -> np.ndarray:
+    """The held load of ``hook`` (its ``current``, ``pending``, ``substeps``, ``delay_substeps``,
+    ``delay_fraction``) written to ``data.qfrc_applied`` for physics step ``i``; returns the load
+    held from now on. The step the delay ends inside gets the mean force (the rig's drive's rule)."""
+    current = hook.current
+    if i % hook.substeps == hook.delay_substeps % hook.substeps:
+        if hook.delay_fraction:
+            data.qfrc_applied[:] = hook.delay_fraction * current + (1 - hook.delay_fraction) * hook.pending
+            return hook.pending
+        current = hook.pending
+    data.qfrc_applied[:] = current
+    return current
 
 
 def as_hook(emulator: Emulator):

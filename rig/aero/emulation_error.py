@@ -93,7 +93,9 @@ class Bench:
         elif variant == "reduction+sampling":
             # The state at the sample's start, as the emulator sees it (not extrapolated), delayed by SampledHook.
             inner = tunnel.WindTunnel(self.reduced, U, self.density, hold="sample")
-            rig_ = experiment.Rig(self.article, physics_hook=emulation.SampledHook(inner))
+            plain = experiment.Rig(self.article)  # the loop's step count and delay, as emulated_rig takes them
+            rig_ = experiment.Rig(self.article, physics_hook=emulation.SampledHook(inner, plain.delay_substeps, plain.substeps,
+                                                                                   plain.delay_fraction))
         else:
             state = "true" if variant == "emulated, true state" else "estimate"
             apply = {"emulated, ideal forces": "ideal", "emulated, distributed": "distributed"}.get(variant, "stingers")

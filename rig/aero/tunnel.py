@@ -58,7 +58,7 @@ aerodynamics sees:
   the highest retained modes (README, The article in air: measured). The extrapolation's price
   is the explicit apparent-mass loop's margin: for a mode whose apparent mass is r times its
   structural mass, a_k = -r (g a_{k-1} - (g - 1) a_{k-2}), g = 1 + (H / 2 + h) / H, is stable
-  (Jury) for r < 1 / (2 g - 1) (``midpoint_mass_bound``), about 0.44 at 8 substeps, against r < 1
+  (Jury) for r < 1 / (2 g - 1) (``midpoint_mass_bound``), 0.40 at 4 substeps (0.44 at 8), against r < 1
   for the held acceleration; ``apparent_mass_ratio`` gives the model's r (a test holds it below).
   In ``"step"`` mode the acceleration term lags by h, the others by h / 2.
 """

@@ -310,7 +310,8 @@ def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: f
 
     plain = experiment.Rig(article)
     emu = emulation.Emulator(em, float(speed), density, excitation_n=emulation.actuator_forces(plain.actuator_calibration, volts),
-                             delay_substeps=plain.delay_substeps, substeps=plain.substeps, **options)
+                             delay_substeps=plain.delay_substeps, substeps=plain.substeps,
+                             delay_fraction=plain.delay_fraction, **options)
     return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu), interlock=interlock, force_lookup=force_lookup)
 
 

@@ -216,3 +216,33 @@ def test_emulated_flutter_speed_within_3_percent_of_the_truth_configuration_0():
     truth, emulated = rows["truth"], rows["emulated"]
     assert truth[3] is not None and emulated[3] is not None
     assert abs(emulated[5]) < 3.0 and abs(emulated[6]) < 3.0, emulated
+
+
+def test_a_sampled_load_takes_effect_after_the_loops_delay_with_the_mean_force_step():
+    """SampledHook (the breakdown's sampled reduction) holds each sample's load from the loop's
+    delay on: with the 0.25 ms delay at half a 0.5 ms step (delay_substeps 0, fraction 0.5) the
+    first step of each sample gets the mean of the old and new loads, the rest the new one; at
+    0.25 ms steps (8 substeps, delay one whole step) the first step keeps the old load."""
+    from types import SimpleNamespace
+
+    class Counter:
+        def reset(self, model, data):
+            self.k = 0
+
+        def apply(self, model, data, i):
+            self.k += 1
+            data.qfrc_applied[:] = self.k
+
+    def applied(**timing):
+        from rig.aero import emulation
+
+        h, data = emulation.SampledHook(Counter(), **timing), SimpleNamespace(qfrc_applied=np.zeros(1))
+        h.reset(SimpleNamespace(nv=1), data)
+        out = []
+        for i in range(2 * timing["substeps"]):
+            h.apply(None, data, i)
+            out.append(float(data.qfrc_applied[0]))
+        return out
+
+    assert applied(substeps=4, delay_substeps=0, delay_fraction=0.5) == [0.5, 1, 1, 1, 1.5, 2, 2, 2]
+    assert applied(substeps=8, delay_substeps=1) == [0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2]
