@@ -1,4 +1,4 @@
-"""FS-Hinf (robust on the frequency family and the bag set's vertices) on the model, against FS-Hinf-nominal.
+"""FS-Hinf (robust on the frequency family) on the model, against FS-Hinf-nominal.
 
     OMP_NUM_THREADS=1 python docs/fs_hinf_robust.py [V1,V2,...]
 
@@ -27,7 +27,7 @@ rho, model = S.configuration_models()
 nominal = model(0)
 configs = {c: nominal if c == 0 else model(c) for c in range(7)}
 U = S.design_U()
-robust = R.design_set(pm.load(), cf.load_all(pm.load()), nominal, U)
+robust = R.design_set(pm.load(), cf.load_all(pm.load()), nominal, U, "FS-Hinf")
 
 
 def hinf_norm(A, B, C):

@@ -23,7 +23,7 @@ each controller's design model with the thesis's measured U; each draw's delta i
 surveyed table-mode frequencies against the nominal configuration's (least squares).
 
     ironbird montecarlo --wind-tunnel --samples N --speed V [--out DIR] [--draw-seed K] [--flutter-uncertainty bag-set|bags|thesis|twin]
-                        [--controllers all|FS-Hinf,FS-Hinf-nominal,FS-LQG-nominal]
+                        [--controllers all|FS-Hinf,FS-Hinf-set,FS-Hinf-nominal,FS-LQG-nominal]
 
 The article in air instead (``rig.campaign.flutter_margin``): the p-method flutter of each draw, of
 the seven configurations, and the robust flutter margin over the modal delta (configuration 0,

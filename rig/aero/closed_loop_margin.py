@@ -23,8 +23,8 @@ lowest crossing found so far (a member above it cannot be the worst; it only cha
 members a second compass start may pass through).
 
 Only laws designed on one model have a family margin in this sense (``LAWS``): FS-Hinf,
-FS-Hinf-nominal and FS-LQG-nominal are designed on configuration 0's model (FS-Hinf at its
-frequency family and the bag set's vertices, ``rig.aero.robust_suppression``) whatever the sandbags, so a member is a plant the law does not
+FS-Hinf-set, FS-Hinf-nominal and FS-LQG-nominal are designed on configuration 0's model (the robust
+two on their design sets, ``rig.aero.robust_suppression``) whatever the sandbags, so a member is a plant the law does not
 know. FS-LQG is designed on the tested configuration's own model; over the set it would be the
 worst case of a law that knows each member exactly (a performance bound of the design rule, not
 robustness to the sandbags), and it is not offered here.
@@ -43,7 +43,7 @@ from rig.aero.robust_suppression import with_basis
 from rig.aero.rfa import RogerRFA
 from rig.aero.structure import ModalBasis
 
-LAWS = ("FS-Hinf", "FS-Hinf-nominal", "FS-LQG-nominal")
+LAWS = ("FS-Hinf", "FS-Hinf-set", "FS-Hinf-nominal", "FS-LQG-nominal")
 SPEEDS = np.arange(26.0, 70.0 + 1e-9, 1.0)  # m/s: below the open loop's worst case (README) to past the laws' design limits
 CUT_M_S = 2.0  # the search's members scanned no further than this above the lowest crossing found (m/s)
 REFINE_M_S = 1 / 128  # the bisection's last bracket (m/s), dyadic so that brackets share their designs

@@ -1,6 +1,7 @@
-"""FS-Hinf: the H-infinity suppression law designed robustly on the sandbag uncertainty.
+"""FS-Hinf and FS-Hinf-set: the H-infinity suppression laws designed robustly on the sandbag uncertainty.
 
-The design set (``DesignSet``) has two parts, both on configuration 0's flutter modes:
+FS-Hinf's design set (``DesignSet``) is the first part below, FS-Hinf-set's both, on
+configuration 0's flutter modes:
 - the thesis's modal delta (``rig.aero.robust_flutter.perturbed``: each uncertain mode's frequency
   w_k (1 + U_k delta), K -> S K S, the damping ratios kept) with one repeated real delta over the
   range the U fit spans: ``rig.analysis.lft.uncertainty_coefficients`` defines delta = tau /
@@ -9,12 +10,13 @@ The design set (``DesignSet``) has two parts, both on configuration 0's flutter 
 - the bag set's loaded vertices (``vertices``): the heaviest bag at each end of the span and chord
   ranges, both wings alike (the ``bag-set`` rule's repeated structure, ``rig.aero.bag_set``), each
   member's own M, C, K on the nominal modes. The bag set is the uncertainty the robust flutter
-  margin and the Monte Carlo assess (``[uncertainty] flutter_margin_U``), so a law robust on the
-  sandbags must be designed on it, not on the frequency family alone: the family's members are
-  mass-free frequency shifts, and none of them moves the mass aft as the set's corners do. Its
-  vertices are where the set's open loop is worst (the margin's search ends on one in both
-  structures, README); the 64 vertices of the independent structure would cost a model build
-  each on every design.
+  margin and the Monte Carlo assess (``[uncertainty] flutter_margin_U``); the family's members are
+  mass-free frequency shifts, none of which moves the mass aft as the set's corners do, so
+  FS-Hinf-set is the law designed on the set its margin assesses. Its vertices are where the
+  set's open loop is worst (the margin's search ends on one in both structures, README); the 64
+  vertices of the independent structure would cost a model build each on every design. FS-Hinf
+  stays the suite's robust law and FS-Hinf-set an opt-in one (README, "FS-Hinf on the bag set":
+  what each does on the rig and in the margin).
 
 Why not the small-gain (complex mu) guarantee the nominal design's delta channel aims at: the
 perturbation is a real stiffness change, and on a lightly damped mode that the ailerons barely
@@ -30,6 +32,9 @@ the member whose closed loop grows fastest or, when that one was synthesised on 
 members trading places), on the next member in the open loop's order, at most ``MAX_DESIGNS``
 syntheses, never twice on one member; the law is offered only if the closed loop decays at every member of the set
 (``set_growth``), otherwise ``DesignLimitError``, as for a speed with no admissible controller.
+On the family alone (FS-Hinf) the first synthesis is on the family's fastest-growing member, so
+wherever that law decays over the family it is the law of the single-synthesis rule before the
+iteration.
 """
 
 from __future__ import annotations
@@ -97,9 +102,15 @@ class DesignSet:
         return out
 
 
-def design_set(params, configs, nominal: emulation.EmulationModel, U: dict[str, float] | None = None) -> DesignSet:
-    """The ``DesignSet`` of ``params``' article with ``configs``' bags (``U`` default ``design_U()``)."""
-    return DesignSet(suppression.design_U() if U is None else U, vertices(params, configs, nominal))
+def design_set(params, configs, nominal: emulation.EmulationModel, U: dict[str, float] | None = None,
+               name: str = "FS-Hinf-set") -> DesignSet:
+    """The ``DesignSet`` of the robust law ``name`` (``suppression.ROBUST_NAMES``): ``FS-Hinf`` the
+    frequency family alone, ``FS-Hinf-set`` the family and the bag set's vertices of ``params``'
+    article with ``configs``' bags (``U`` default ``design_U()``)."""
+    if name not in suppression.ROBUST_NAMES:
+        raise ValueError(f"design set of {name!r}: expected one of {suppression.ROBUST_NAMES}")
+    U = suppression.design_U() if U is None else U
+    return DesignSet(U, vertices(params, configs, nominal) if name == "FS-Hinf-set" else ())
 
 
 def _fastest(growths: dict[str, float], skip=()) -> str | None:
@@ -137,7 +148,7 @@ class RobustDesign:
 
 
 def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, design: DesignSet, *, name: str = "FS-Hinf"):
-    """The FS-Hinf law at ``speed`` (m/s) on ``em`` (the nominal configuration's model) robust on
+    """The robust law ``name`` at ``speed`` (m/s) on ``em`` (the nominal configuration's model) robust on
     ``design`` (the module text): (a ``DiscreteController`` as ``suppression.hinf``'s,
     ``RobustDesign``). Raises ``DesignLimitError`` when no synthesis of the iteration is admissible
     or none decays at every member."""

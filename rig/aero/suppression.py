@@ -421,8 +421,10 @@ def closed_loop_flutter(em: emulation.EmulationModel, density: float, speeds, de
     return None, None
 
 
-NAMES = ("FS-LQG", "FS-LQG-nominal", "FS-Hinf", "FS-Hinf-nominal")
-HINF_NAMES = ("FS-Hinf", "FS-Hinf-nominal")  # the laws with a design uncertainty U
+NAMES = ("FS-LQG", "FS-LQG-nominal", "FS-Hinf", "FS-Hinf-nominal", "FS-Hinf-set")
+HINF_NAMES = ("FS-Hinf", "FS-Hinf-nominal", "FS-Hinf-set")  # the laws with a design uncertainty U
+ROBUST_NAMES = ("FS-Hinf", "FS-Hinf-set")  # designed on a robust_suppression.DesignSet
+OPT_IN = ("FS-Hinf-set",)  # in the suite, not in a campaign's default loops (README: FS-Hinf on the bag set)
 
 
 class Superposed:
@@ -459,19 +461,18 @@ def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.Emulat
               U: dict[str, float] | None = None, design=None):
     """speed -> the named suppression law at that speed: ``FS-LQG`` on the tested
     configuration's own model ``em``; ``FS-LQG-nominal``, ``FS-Hinf-nominal`` and the robust
-    ``FS-Hinf`` (``robust_suppression.hinf_worst_case``) on ``nominal`` (configuration 0's: the
-    design does not know the sandbags); ``U`` FS-Hinf-nominal's design uncertainty (default
-    ``design_U()``, the model's parameter file's); ``design`` FS-Hinf's
-    ``robust_suppression.DesignSet`` (required for it: ``robust_suppression.design_set``)."""
+    ``FS-Hinf`` and ``FS-Hinf-set`` (``robust_suppression.hinf_worst_case``) on ``nominal``
+    (configuration 0's: the design does not know the sandbags); ``U`` FS-Hinf-nominal's design
+    uncertainty (default ``design_U()``, the model's parameter file's); ``design`` the robust laws'
+    ``robust_suppression.DesignSet`` (required for them: ``robust_suppression.design_set(..., name)``)."""
     if name not in NAMES:
         raise ValueError(f"suppression controller {name!r}: expected one of {', '.join(NAMES)}")
     model = em if name == "FS-LQG" else nominal
     if model is None:
         raise ValueError(f"{name}: needs the nominal configuration's model")
-    if name == "FS-Hinf":
+    if name in ROBUST_NAMES:
         if design is None:
-            raise ValueError("FS-Hinf: needs its design set (rig.aero.robust_suppression.design_set: the frequency "
-                             "family and the bag set's vertices)")
+            raise ValueError(f"{name}: needs its design set (rig.aero.robust_suppression.design_set)")
         from rig.aero.robust_suppression import hinf_worst_case
 
         return lambda V: hinf_worst_case(model, float(V), density, design, name=name)[0]
@@ -511,14 +512,14 @@ def predicted_flutter(configs=range(7), laws=NAMES, speeds=np.arange(28.0, 72.0,
     rho, model = configuration_models(parameters)
     nominal = model(0)
     prm = pm.load(parameters) if parameters else pm.load()
-    robust = design_set(prm, cf.load_all(prm), nominal, design_U(parameters)) if "FS-Hinf" in laws else None
+    robust = {n: design_set(prm, cf.load_all(prm), nominal, design_U(parameters), n) for n in laws if n in ROBUST_NAMES}
     out = {}
     for c in configs:
         em = nominal if c == 0 else model(c)
         out[(c, "none")] = (*closed_loop_flutter(em, rho, np.arange(speeds[0] - 5, speeds[0] + 15, 0.25), lambda U: None), "")
         for law in laws:
             design, done = scheduled(law, em, nominal, rho, U=design_U(parameters) if law in HINF_NAMES else None,
-                                     design=robust if law == "FS-Hinf" else None), []
+                                     design=robust.get(law)), []
 
             def tracked(U, design=design, done=done):
                 ctrl = design(U)

@@ -400,7 +400,8 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     if controller in suppression.NAMES:
         nominal = em if config == 0 or controller == "FS-LQG" else _nominal_model(setup)
         U = suppression.design_U(parameters, configurations) if controller in suppression.HINF_NAMES else None
-        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U) if controller == "FS-Hinf" else None)
+        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U, controller)
+                  if controller in suppression.ROBUST_NAMES else None)
         design = suppression.scheduled(controller, em, nominal, density, U=U, design=robust)
     else:
         design = lambda U: fixed  # noqa: E731

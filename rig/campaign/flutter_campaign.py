@@ -69,7 +69,8 @@ LAW_VERDICT = ("burst sized to the floor, envelope verdict on-line and after; FS
 # A suite law's design revision, in its points' keys (a suite law's digest is its name): FS-Hinf
 # designed at the sandbag family's worst member (rig.aero.robust_suppression), the earlier law
 # FS-Hinf-nominal.
-LAW_DESIGN = {"FS-Hinf": "worst-case iteration over the frequency family and the bag set's repeated vertices, 4 syntheses, the open loop's order when two members trade places"}
+LAW_DESIGN = {"FS-Hinf": "worst-case iteration over the frequency family, 4 syntheses, the open loop's order when two members trade places",
+              "FS-Hinf-set": "worst-case iteration over the frequency family and the bag set's repeated vertices, 4 syntheses, the open loop's order when two members trade places"}
 # How the dry tunnel's commands reach the stingers (rig.aero.law_on.law_force_lookup, the loop's
 # DeadzoneInverse.superposed): in the emulated points' keys, for the same reason.
 EMULATION_DRIVE = "deadzone inverse, gust commands superposed on the burst's drive"
@@ -83,8 +84,9 @@ class FlutterCampaignError(ValueError):
 
 
 def default_controllers() -> list[str]:
-    """The open loop and every suppression law of the suite (read at call time: the suite grows)."""
-    return [OPEN_LOOP, *suppression.NAMES]
+    """The open loop and every suppression law of the suite but the opt-in ones (``suppression.OPT_IN``;
+    read at call time: the suite grows)."""
+    return [OPEN_LOOP, *(n for n in suppression.NAMES if n not in suppression.OPT_IN)]
 
 
 def controller_list(text: str) -> list[str]:
@@ -92,7 +94,7 @@ def controller_list(text: str) -> list[str]:
     items = default_controllers() if text == "all" else [t.strip() for t in text.split(",") if t.strip()]
     if not items or len(set(items)) != len(items):
         raise FlutterCampaignError(f"--controllers {text!r}: give each controller once (none, {', '.join(suppression.NAMES)}, "
-                                   "a built-in name or an .npz file; 'all' for none and every suppression law)")
+                                   "a built-in name or an .npz file; 'all' for none and every suppression law but the opt-in {', '.join(suppression.OPT_IN)})")
     return items
 
 
@@ -245,7 +247,8 @@ def _design(label: str, ctrl: dict, arg, em, nominal, density: float, setup, par
         return lambda U: None
     if ctrl["kind"] == "suppression":
         U = suppression.design_U(parameters, configurations) if label in suppression.HINF_NAMES else None
-        robust = robust_suppression.design_set(setup.params, setup.configs, nominal, U) if label == "FS-Hinf" else None
+        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U, label)
+                  if label in suppression.ROBUST_NAMES else None)
         return suppression.scheduled(label, em, nominal, density, U=U, design=robust)
     fixed = load_controller(arg)
     return lambda U: fixed

@@ -49,13 +49,14 @@ class ClosedLoop:
 
     @classmethod
     def start(cls, laws, article0, basis0, fit0, members: bag_set.Members, density: float, speed: float, configs):
-        """``configs`` the configurations whose bags span the set (FS-Hinf's design set's vertices)."""
+        """``configs`` the configurations whose bags span the set (FS-Hinf-set's design set's vertices)."""
         from rig.aero.robust_suppression import design_set
 
+        from rig.aero.suppression import ROBUST_NAMES
+
         nominal = clm.loop_model(article0, basis0, fit0)
-        robust = design_set(members.params, configs, nominal) if "FS-Hinf" in laws else None
-        return cls({n: clm.Schedule(n, nominal, density, design=robust if n == "FS-Hinf" else None) for n in laws},
-                   nominal, members, speed)
+        return cls({n: clm.Schedule(n, nominal, density, design=design_set(members.params, configs, nominal, name=n)
+                                    if n in ROBUST_NAMES else None) for n in laws}, nominal, members, speed)
 
     def configuration(self, cid: int, config, article, basis, fit) -> None:
         """Rows of configuration ``cid`` on its own model and as a member on the nominal modes."""

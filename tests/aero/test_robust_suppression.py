@@ -116,3 +116,24 @@ def test_fs_hinf_holds_configuration_3_where_the_nominal_design_let_it_grow(desi
     nominal, _ = S.hinf(em, V_DESIGN, rho, design.U)
     assert S.growth(S.closed_loop_poles(cfg3, V_DESIGN, rho, robust))[0] < 0
     assert S.growth(S.closed_loop_poles(cfg3, V_DESIGN, rho, nominal))[0] > 0
+
+
+def test_fs_hinf_is_the_family_rule_and_fs_hinf_set_is_opt_in(prm, configs, emulation_model):
+    """FS-Hinf's design set is the frequency family alone, and where its first synthesis (on the
+    family's fastest-growing member) decays over the family the law is that synthesis; FS-Hinf-set
+    is in the suite, not among a campaign's default loops."""
+    from rig.campaign import flutter_campaign as fc
+
+    em, aero = emulation_model
+    rho = aero["density"]
+    fam = R.design_set(prm, configs, em, name="FS-Hinf")
+    assert fam.vertices == () and len(fam.members(em)) == len(R.FAMILY)
+    law, d = R.hinf_worst_case(em, V_DESIGN, rho, fam)
+    first = R.worst_member(em, V_DESIGN, rho, fam.U)
+    assert d.tried == (f"delta {first:g}",)
+    ref, _ = S.hinf(R.member(em, fam.U, first), V_DESIGN, rho, fam.U, name="FS-Hinf")
+    for x in ("A", "B", "C", "D"):
+        np.testing.assert_array_equal(getattr(law, x), getattr(ref, x))
+    assert "FS-Hinf-set" in S.NAMES and "FS-Hinf-set" not in fc.default_controllers()
+    with pytest.raises(ValueError, match="expected one of"):
+        R.design_set(prm, configs, em, name="FS-Hinf-nominal")
