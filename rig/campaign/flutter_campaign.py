@@ -384,7 +384,7 @@ def _predictions(spec, inputs, pool, root: Path, say) -> dict[int, dict]:
     tasks, keys, out = [], [], {}
     for c in spec.configs:
         k = runs.digest({"config": inputs.configurations[c], "loops": {n: inputs.controllers[n]["digest"] or n for n in labels},
-                         "max_factor": spec.max_factor, "parameters_digest": inputs.parameters_digest,
+                         "law_design": {n: LAW_DESIGN[n] for n in labels if n in LAW_DESIGN}, "max_factor": spec.max_factor, "parameters_digest": inputs.parameters_digest,
                          "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION})
         path = root / f"cfg{c}_{k[:16]}.json"
         if path.exists():
