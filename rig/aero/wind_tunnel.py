@@ -303,16 +303,19 @@ def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: f
                  force_lookup: str = "deadzone-inverse", **options):
     """(emulator, rig) of the dry wind tunnel at ``speed``: the ``Emulator`` (``options``: match,
     state, apply) told the gust excitation's force (through the rig's calibration curves), and
-    the rig with the emulator as its physics hook (the simulation data, for the error
-    breakdown's true-state and ideal-force variants; a no-op for the emulation as the
-    hardware runs it)."""
+    the rig with the emulator as its physics hook where it needs the simulation (the error
+    breakdown's true-state and ideal-force variants); the emulation as the hardware runs it
+    (the estimate, the four stingers) reads the accelerometers and drives the stingers only, so
+    its rig has no hook and steps as any closed loop does (the same data, without the hooked
+    loop's per-sample work)."""
     from rig import experiment
 
     plain = experiment.Rig(article)
     emu = emulation.Emulator(em, float(speed), density, excitation_n=emulation.actuator_forces(plain.actuator_calibration, volts),
                              delay_substeps=plain.delay_substeps, substeps=plain.substeps,
                              delay_fraction=plain.delay_fraction, **options)
-    return emu, experiment.Rig(article, physics_hook=emulation.as_hook(emu), interlock=interlock, force_lookup=force_lookup)
+    hook = emulation.as_hook(emu) if emu.state != "estimate" or emu.apply_mode != "stingers" else None
+    return emu, experiment.Rig(article, physics_hook=hook, interlock=interlock, force_lookup=force_lookup)
 
 
 def _partner_mode(sweep: pk.Sweep, watched: pk.Crossing) -> int | None:

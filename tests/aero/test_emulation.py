@@ -171,6 +171,30 @@ def test_a_short_dry_tunnel_run_records_what_the_per_step_emulator_gave(emulatio
     np.testing.assert_allclose(c_new, c_old, rtol=0, atol=1e-12 * np.abs(c_old).max())
 
 
+def test_the_hardware_path_needs_no_physics_hook_and_records_the_same(emulation_model, nominal):
+    """The dry tunnel as the hardware runs it (the estimate, the four stingers) reads and writes
+    nothing in the simulation, so ``emulated_rig`` gives its rig no physics hook; run with the
+    emulator's hook anyway (the hooked loop) the record is the same to the last bit; the
+    true-state variant keeps its hook."""
+    from rig import experiment
+    from rig.aero import emulation, wind_tunnel as wt
+    from rig.experiment import signals
+
+    em, aero = emulation_model
+    volts = signals.excitation("chirp", 0.4, 1.0, input="both")
+    emu, rig_ = wt.emulated_rig(em, nominal, 25.0, aero["density"], volts)
+    assert rig_.physics_hook is None
+    plain = rig_.run(volts, emu, seed=3)
+    emu2, _ = wt.emulated_rig(em, nominal, 25.0, aero["density"], volts)
+    hooked = experiment.Rig(nominal, physics_hook=emulation.as_hook(emu2), force_lookup=rig_.force_lookup).run(volts, emu2, seed=3)
+    assert plain.status == hooked.status == "ok"
+    for ch in ("accel_in_s2", "force_n"):
+        np.testing.assert_array_equal(plain[ch], hooked[ch])
+    np.testing.assert_array_equal(np.array(emu.commands), np.array(emu2.commands))
+    _, true_rig = wt.emulated_rig(em, nominal, 25.0, aero["density"], volts, state="true")
+    assert true_rig.physics_hook is not None
+
+
 def test_emulated_mode_and_bad_match_refused(tmp_path):
     from rig.aero import wind_tunnel as wt
 
