@@ -171,3 +171,14 @@ def hinf_worst_case(em: emulation.EmulationModel, speed: float, density: float, 
         at = worst if worst not in tried else next((n for n in order if n not in tried), None)
     raise suppression.DesignLimitError(f"{name} at {speed:g} m/s: no design of the worst-case iteration (on "
                                        f"{'; then '.join(tried)}) decays at every member of the sandbag set: {last}")
+
+
+def schedule(name: str, em: emulation.EmulationModel, nominal: emulation.EmulationModel, density: float, params, configs,
+             parameters=None, configurations=None):
+    """speed -> the suite's law ``name`` as the tunnel and the flutter campaign schedule it
+    (``suppression.scheduled``): the H-infinity laws' U from the ``parameters`` and
+    ``configurations`` files (``suppression.design_U``), the robust laws' design set from the
+    article's ``params`` and the ``configs`` (``design_set``)."""
+    U = suppression.design_U(parameters, configurations) if name in suppression.HINF_NAMES else None
+    robust = design_set(params, configs, nominal, U, name) if name in suppression.ROBUST_NAMES else None
+    return suppression.scheduled(name, em, nominal, density, U=U, design=robust)

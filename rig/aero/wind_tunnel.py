@@ -303,18 +303,14 @@ def emulated_rig(em: emulation.EmulationModel, article, speed: float, density: f
                  force_lookup: str = "deadzone-inverse", **options):
     """(emulator, rig) of the dry wind tunnel at ``speed``: the ``Emulator`` (``options``: match,
     state, apply) told the gust excitation's force (through the rig's calibration curves), and
-    the rig with the emulator as its physics hook where it needs the simulation (the error
-    breakdown's true-state and ideal-force variants); the emulation as the hardware runs it
-    (the estimate, the four stingers) reads the accelerometers and drives the stingers only, so
-    its rig has no hook and steps as any closed loop does (the same data, without the hooked
-    loop's per-sample work)."""
+    the rig with the emulator as its physics hook where it needs the simulation (the breakdown's
+    true-state and ideal-force variants; the hardware path reads and writes nothing there)."""
     from rig import experiment
 
     plain = experiment.Rig(article)
     emu = emulation.Emulator(em, float(speed), density, excitation_n=emulation.actuator_forces(plain.actuator_calibration, volts),
-                             delay_substeps=plain.delay_substeps, substeps=plain.substeps,
-                             delay_fraction=plain.delay_fraction, **options)
-    hook = emulation.as_hook(emu) if emu.state != "estimate" or emu.apply_mode != "stingers" else None
+                             delay_substeps=plain.delay_substeps, substeps=plain.substeps, delay_fraction=plain.delay_fraction, **options)
+    hook = emulation.as_hook(emu) if (emu.state, emu.apply_mode) != ("estimate", "stingers") else None
     return emu, experiment.Rig(article, physics_hook=hook, interlock=interlock, force_lookup=force_lookup)
 
 
@@ -400,14 +396,9 @@ def run_wind_tunnel(config: int, speeds, out: Path, *, mode: str = "truth", cont
     partner = _partner_mode(p_rfa, watched)
     partner_name = None if partner is None else p_rfa.names[partner]
     em = emulation.build(tm, article) if mode == "emulated" or controller in suppression.NAMES or fixed is not None else None
-    if controller in suppression.NAMES:
-        nominal = em if config == 0 or controller == "FS-LQG" else _nominal_model(setup)
-        U = suppression.design_U(parameters, configurations) if controller in suppression.HINF_NAMES else None
-        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U, controller)
-                  if controller in suppression.ROBUST_NAMES else None)
-        design = suppression.scheduled(controller, em, nominal, density, U=U, design=robust)
-    else:
-        design = lambda U: fixed  # noqa: E731
+    design = (lambda U: fixed) if controller not in suppression.NAMES else robust_suppression.schedule(
+        controller, em, em if config == 0 or controller == "FS-LQG" else _nominal_model(setup), density, setup.params,
+        setup.configs, parameters, configurations)
     laws = [design(U) for U in speeds]  # a law that cannot be designed at some speed refuses the test before any run
     calibration = experiment.Rig(article).actuator_calibration if any(law is not None for law in laws) else None
     out = Path(out)

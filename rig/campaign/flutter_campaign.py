@@ -246,10 +246,7 @@ def _design(label: str, ctrl: dict, arg, em, nominal, density: float, setup, par
     if ctrl["kind"] == "open loop":
         return lambda U: None
     if ctrl["kind"] == "suppression":
-        U = suppression.design_U(parameters, configurations) if label in suppression.HINF_NAMES else None
-        robust = (robust_suppression.design_set(setup.params, setup.configs, nominal, U, label)
-                  if label in suppression.ROBUST_NAMES else None)
-        return suppression.scheduled(label, em, nominal, density, U=U, design=robust)
+        return robust_suppression.schedule(label, em, nominal, density, setup.params, setup.configs, parameters, configurations)
     fixed = load_controller(arg)
     return lambda U: fixed
 
