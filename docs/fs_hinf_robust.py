@@ -1,6 +1,9 @@
 """FS-Hinf (robust on the frequency family) on the model, against FS-Hinf-nominal.
 
-    OMP_NUM_THREADS=1 python docs/fs_hinf_robust.py [V1,V2,...]
+    OMP_NUM_THREADS=1 python docs/fs_hinf_robust.py [V1,V2,...] [FS-Hinf|FS-Hinf-set]
+
+(the second argument: the robust law of the rows, default FS-Hinf; its "family max" is then over
+the law's whole design set.)
 
 The figures of README, Active flutter suppression, "FS-Hinf, robust over the family": at each
 speed (m/s) each law designed on configuration 0 (FS-Hinf by the worst-case iteration, its members tried),
@@ -27,7 +30,8 @@ rho, model = S.configuration_models()
 nominal = model(0)
 configs = {c: nominal if c == 0 else model(c) for c in range(7)}
 U = S.design_U()
-robust = R.design_set(pm.load(), cf.load_all(pm.load()), nominal, U, "FS-Hinf")
+LAW = sys.argv[2] if len(sys.argv) > 2 else "FS-Hinf"
+robust = R.design_set(pm.load(), cf.load_all(pm.load()), nominal, U, LAW)
 
 
 def hinf_norm(A, B, C):
@@ -59,10 +63,10 @@ def margin(law, V, k_max=4.0):
 
 
 for V in speeds:
-    for name in ("FS-Hinf", "FS-Hinf-nominal"):
+    for name in (LAW, "FS-Hinf-nominal"):
         try:
-            if name == "FS-Hinf":
-                law, d = R.hinf_worst_case(nominal, V, rho, robust)
+            if name == LAW:
+                law, d = R.hinf_worst_case(nominal, V, rho, robust, name=LAW)
                 gamma, fam, extra = d.gamma, np.array(list(d.growth.values())), f"  designed on {' then '.join(d.tried)}"
             else:
                 law, gamma = S.hinf(nominal, V, rho, U)
@@ -72,7 +76,7 @@ for V in speeds:
             continue
         cfg = " ".join(f"{S.growth(S.closed_loop_poles(em, V, rho, law))[0]:+.4f}" for em in configs.values())
         print(f"{V:6.2f} m/s {name:16s} gamma {gamma:8.3g}{extra}  family max {np.max(fam):+.4f} 1/s  configs 0-6: {cfg}")
-        if name == "FS-Hinf":
+        if name == LAW:
             norm, (g, mode, f), rho_M = delta_peak(law, V)
             print(f"{'':11s} real margin k {margin(law, V)}  delta channels' peak {norm:.3g} (largest diagonal {g:.3g}: "
                   f"{mode} at {f:.2f} Hz, spectral radius there {rho_M:.3g})")
