@@ -70,8 +70,8 @@ def loop_model(article, basis: ModalBasis, rfa: RogerRFA) -> emulation.Emulation
 
 
 class Schedule:
-    """speed (m/s) -> the ``name`` law designed there on ``nominal`` (``suppression.scheduled``; FS-Hinf
-    robust on ``design``, its ``robust_suppression.DesignSet``), cached, a design limit cached as the
+    """speed (m/s) -> the ``name`` law designed there on ``nominal`` (``suppression.scheduled``; the robust
+    laws on ``design``, their ``robust_suppression.DesignSet``), cached, a design limit cached as the
     ``DesignLimitError`` it raised; ``designs`` counts the speeds designed at."""
 
     def __init__(self, name: str, nominal: emulation.EmulationModel, density: float, U=None, design=None):

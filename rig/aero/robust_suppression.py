@@ -88,8 +88,8 @@ def vertices(params, configs, nominal: emulation.EmulationModel) -> tuple[tuple[
 
 @dataclass(frozen=True)
 class DesignSet:
-    """FS-Hinf's design set on the nominal model: ``U`` {mode: U} and ``deltas`` the frequency
-    family, ``vertices`` ((description, ``ModalBasis``), ...) the bag set's (``vertices``)."""
+    """A robust law's design set on the nominal model: ``U`` {mode: U} and ``deltas`` the frequency
+    family, ``vertices`` ((description, ``ModalBasis``), ...) the bag set's (``vertices``; empty for FS-Hinf)."""
 
     U: dict
     vertices: tuple
@@ -113,9 +113,8 @@ def design_set(params, configs, nominal: emulation.EmulationModel, U: dict[str, 
     return DesignSet(U, vertices(params, configs, nominal) if name == "FS-Hinf-set" else ())
 
 
-def _fastest(growths: dict[str, float], skip=()) -> str | None:
-    names = [n for n in growths if n not in skip]
-    return max(names, key=lambda n: growths[n]) if names else None  # the first of equals
+def _fastest(growths: dict[str, float]) -> str:
+    return max(growths, key=growths.get)  # the first of equals
 
 
 def worst_member(em: emulation.EmulationModel, speed: float, density: float, U: dict[str, float], deltas=FAMILY) -> float:
@@ -138,7 +137,7 @@ def set_growth(members: dict, speed: float, density: float, controller) -> dict[
 
 @dataclass(frozen=True)
 class RobustDesign:
-    """One FS-Hinf design: ``gamma`` (the central controller's), ``member`` the design member's
+    """One robust design: ``gamma`` (the central controller's), ``member`` the design member's
     name, ``tried`` the members synthesised on in turn, ``growth`` {member: closed loop 1/s}."""
 
     gamma: float

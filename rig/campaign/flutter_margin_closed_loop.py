@@ -51,7 +51,6 @@ class ClosedLoop:
     def start(cls, laws, article0, basis0, fit0, members: bag_set.Members, density: float, speed: float, configs):
         """``configs`` the configurations whose bags span the set (FS-Hinf-set's design set's vertices)."""
         from rig.aero.robust_suppression import design_set
-
         from rig.aero.suppression import ROBUST_NAMES
 
         nominal = clm.loop_model(article0, basis0, fit0)
