@@ -1,7 +1,8 @@
 """Benchmark: the campaign on one worker against several, side by side, and Monte Carlo throughput.
 
     ironbird bench-campaign [--configs 0,1,2] [--controllers LQGF,InvSens] [--duration S] [--workers 1,N,...]
-                            [--samples N] [--simulate 4,8,16] [--simulate-from DIR] [--parameters FILE]
+                            [--samples N] [--repeat R] [--co-run on|off] [--simulate 4,8,16] [--simulate-from DIR]
+                            [--parameters FILE]
 
 Runs the same campaign (the configurations given, all three signals, open loop and the
 controllers) into fresh temporary folders with each ``--workers`` count (1: in this process;
@@ -12,7 +13,9 @@ or fails. The wall times include controller design and, for a cluster, starting 
 runs' own time is shown apart. ``--simulate``: what clusters of those sizes would take, simulated
 from the one-worker run's measured costs (``rig.campaign.scaling``; not a measurement);
 ``--simulate-from DIR`` simulates them from a campaign folder's stored runs instead, running nothing
-but the designs (timed).
+but the designs (timed). ``--co-run on`` ends with the machine's own ceiling
+(``rig.campaign.scaling.co_run``): bare physics stepping in one process alone and in as many
+processes as the largest count at once, so the speed-up can be read against what the cores give.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import contextlib
 import io
 import os
 import platform
+import statistics
 import sys
 import tempfile
 import time
@@ -30,7 +34,7 @@ from pathlib import Path
 from rig.campaign import executor, runs
 from rig.campaign.driver import CampaignSpec, LoopRequest, run_campaign
 from rig.campaign.montecarlo import MonteCarloSpec, run_montecarlo
-from rig.campaign.scaling import folder_costs, simulate
+from rig.campaign.scaling import co_run, folder_costs, simulate
 from rig.experiments.common import config_list, loop_list, positive_int
 from rig.report.campaign import norm_rows
 
@@ -43,10 +47,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=worker_counts, default=worker_counts(str(executor.default_workers())),
                    help="worker counts to run, e.g. 1,2 (default 1 and the cores; one number N means 1,N)")
     p.add_argument("--samples", type=int, default=4, help="Monte Carlo draws (default 4; 0 skips it)")
+    p.add_argument("--repeat", type=positive_int, default=1,
+                   help="rounds of the whole sequence (1 worker, the cluster, the Monte Carlo), interleaved so that a drift of the "
+                        "machine's speed reaches both sides of a ratio alike; the medians are printed (default 1)")
     p.add_argument("--simulate", type=worker_counts, default=[], help="cluster sizes to simulate from the measured costs, e.g. 4,8,16")
     p.add_argument("--parameters", type=Path, default=None,
                    help="parameter file (default the model's, mass-scaled at a 0.5 ms step; e.g. one with [simulation] "
                         "mass_scaling = 0 and timestep = 0.00025, the unscaled comparison candidate)")
+    p.add_argument("--co-run", choices=("on", "off"), default="off",
+                   help="also measure the machine's parallel efficiency: bare stepping alone and in N processes at once (default off; about 40 s)")
     p.add_argument("--simulate-from", type=Path, default=None,
                    help="simulate --simulate's sizes from a campaign folder's stored runs (its designs timed again here) instead of running")
     return p
@@ -99,19 +108,25 @@ def main(argv: list[str] | None = None) -> int:
     loops = LoopRequest(args.controllers, parameters=args.parameters)
     load0 = os.getloadavg()[0]
     counts = args.workers if 1 in args.workers else [1] + args.workers  # the speed-up's reference
+    rounds = []  # per round: ({workers: (wall s, result)}, Monte Carlo (wall s, result) or None)
     with tempfile.TemporaryDirectory(prefix="ironbird-bench-") as tmp:
-        tmp = Path(tmp)
-        results = {}
-        for w in counts:
-            spec = CampaignSpec(out=tmp / f"w{w}", configs=args.configs, signals=list(runs.SIGNALS), loops=loops,
-                                duration_s=args.duration, workers=w)
-            results[w] = _timed(run_campaign, spec)
-        same = all(norm_rows(results[1][1].summaries) == norm_rows(r.summaries) for _, r in results.values())
-        mc = None
-        if args.samples > 0:
-            mc = _timed(run_montecarlo, MonteCarloSpec(out=tmp / "mc", samples=args.samples, loops=loops,
-                                                       duration_s=args.duration, workers=counts[-1]))
-    n = len(results[1][1].summaries)
+        for r in range(args.repeat):
+            if r:
+                executor.stop_forkserver()  # every round's cluster starts cold, as a user's command does
+            out = Path(tmp) / f"round{r}"
+            results = {}
+            for w in counts:
+                spec = CampaignSpec(out=out / f"w{w}", configs=args.configs, signals=list(runs.SIGNALS), loops=loops,
+                                    duration_s=args.duration, workers=w)
+                results[w] = _timed(run_campaign, spec)
+            mc = None
+            if args.samples > 0:
+                mc = _timed(run_montecarlo, MonteCarloSpec(out=out / "mc", samples=args.samples, loops=loops,
+                                                           duration_s=args.duration, workers=counts[-1]))
+            rounds.append((results, mc))
+    reference = norm_rows(rounds[0][0][1][1].summaries)
+    same = all(norm_rows(r.summaries) == reference for results, _ in rounds for _, r in results.values())
+    n = len(rounds[0][0][1][1].summaries)
     print(f"ironbird bench-campaign: {n} runs of {args.duration:g} s (+0.5 s tare); configurations "
           f"{','.join(map(str, args.configs))}, 3 signals, OL + {','.join(args.controllers)}")
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
@@ -119,18 +134,36 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print("| executor | wall (s) | design (s) | runs alone (s) | runs/min | speed-up | CPU client (s) | CPU workers (s) |")
     print("|---|---|---|---|---|---|---|---|")
-    wall1 = results[1][0]
-    for w, (wall, result) in results.items():
-        where = " (in process)" if w == 1 else " (local Dask cluster)"
-        print(f"| {w} worker{'s' if w > 1 else ''}{where} | {wall:.1f} | {_design(result.loops):.1f} | "
-              f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x | {_cpu(result.counts)} |")
-    if mc is not None:
-        wall, result = mc
-        print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers | {wall:.1f} | "
-              f"{_design(result.loops):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
-    print(f"\ntables from {', '.join(map(str, results))} workers identical: {same}")
+    for r, (results, mc) in enumerate(rounds):
+        tag = f" round {r + 1}" if args.repeat > 1 else ""
+        wall1 = results[1][0]
+        for w, (wall, result) in results.items():
+            where = " (in process)" if w == 1 else " (local Dask cluster)"
+            print(f"| {w} worker{'s' if w > 1 else ''}{where}{tag} | {wall:.1f} | {_design(result.loops):.1f} | "
+                  f"{result.counts['wall_s']:.1f} | {n / wall * 60:.1f} | {wall1 / wall:.2f}x | {_cpu(result.counts)} |")
+        if mc is not None:
+            wall, result = mc
+            print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers{tag} | {wall:.1f} | "
+                  f"{_design(result.loops):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
+    if args.co_run == "on":
+        w = counts[-1]
+        alone, together = co_run(w)
+        eff = alone / (sum(together) / len(together))
+        print(f"| the machine: bare stepping, 60000 steps, best of 3, 1 process alone / {w} at once (CPU s) | {alone:.2f} / "
+              f"{' '.join(f'{t:.2f}' for t in together)} | - | - | - | **{w * eff:.2f}x** at most "
+              f"({eff * 100:.0f} % per process) | - | - |")
+    if args.repeat > 1:
+        for w in counts[1:]:
+            ups = [results[1][0] / results[w][0] for results, _ in rounds]
+            print(f"\n{w} workers over 1, {args.repeat} rounds: median {statistics.median(ups):.2f}x (from {min(ups):.2f}x to {max(ups):.2f}x)")
+        if args.samples > 0:
+            rate = [len(mc[1].summaries) / mc[0] * 60 for _, mc in rounds]
+            print(f"Monte Carlo runs/min, {args.repeat} rounds: median {statistics.median(rate):.1f} (from {min(rate):.1f} to {max(rate):.1f})")
+    results = rounds[0][0]
+    print(f"\ntables from {', '.join(map(str, counts))} workers{' in every round' if args.repeat > 1 else ''} identical: {same}")
     print("(wall times include controller design and, for the cluster, starting its worker processes; CPU: user + system "
-          "time of this process and of the cluster's workers, which the machine's load does not move much)")
+          "time of this process and of the cluster's workers, which the machine's load does not move much; the machine's "
+          "row: the speed-up no scheduling can beat here, workers x a process's speed when they all step at once)")
     if args.simulate:
         _print_simulated(results, args.simulate)
     return 0 if same else 1

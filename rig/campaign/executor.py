@@ -84,6 +84,17 @@ def start_method() -> str:
     return "forkserver"
 
 
+def stop_forkserver() -> None:
+    """Stop this process's fork server (the next local cluster starts it again, its imports made
+    anew): for a benchmark whose every round must start cold, as a new command does. Uses the
+    standard library's own stop (``ForkServer._stop``, there for its tests); a no-op without it."""
+    import multiprocessing.forkserver
+
+    stop = getattr(multiprocessing.forkserver._forkserver, "_stop", None)
+    if stop is not None:
+        stop()
+
+
 def _config(multiprocessing_method: str):
     import dask
 

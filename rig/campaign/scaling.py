@@ -97,3 +97,53 @@ def folder_costs(folder) -> tuple[list[tuple[int, float]], list[float], list[str
         raise ValueError(f"--simulate-from {folder}: no stored runs under runs/")
     run_s = [(names.index(s["spec"]["loop"]), float(s["wall_s"])) for s in summaries]
     return run_s, [loops.design_s.get(n, 0.0) for n in names[1:]], names, loops.model_s
+
+
+# ------------------------------------------------------------------ what the machine gives
+
+def _step_cpu_s(steps: int, barrier, out) -> None:
+    """A process's part of ``co_run``: the nominal article's bare ``mj_step``, ``steps`` of them
+    once every process has passed ``barrier``; puts its CPU time (s) on ``out``."""
+    import time
+
+    import mujoco
+
+    from rig.model import configurations, params
+    from rig.model.build import build_article
+
+    prm = params.load(None)
+    article = build_article(prm, configurations.load_all(prm)[0])
+    m, d = article.model, mujoco.MjData(article.model)
+    d.qpos[:] = article.qpos_eq
+    mujoco.mj_step(m, d, nstep=200)  # caches warm before the clock starts
+    barrier.wait()
+    c = time.process_time()
+    mujoco.mj_step(m, d, nstep=steps)
+    out.put(time.process_time() - c)
+
+
+def co_run(workers: int, steps: int = 60_000, repeat: int = 3) -> tuple[float, list[float]]:
+    """The machine's own parallel efficiency for this work: CPU time (s) of ``steps`` bare physics
+    steps of the nominal article in one process alone, and of each of ``workers`` processes
+    stepping at the same time (released together by a barrier; nothing else of the rig runs),
+    the best of ``repeat`` tries each (alone: the least time; together: the try of the least
+    mean). A process's time grows when the cores share what they run on (caches, memory
+    bandwidth, a host's hyperthreads behind a virtual machine's cores), so ``workers`` x alone /
+    mean(together) is the speed-up no scheduling can beat on this machine."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+
+    def once(n: int) -> list[float]:
+        out, barrier = ctx.Queue(), ctx.Barrier(n)
+        procs = [ctx.Process(target=_step_cpu_s, args=(steps, barrier, out)) for _ in range(n)]
+        for p in procs:
+            p.start()
+        times = [out.get(timeout=600) for _ in procs]
+        for p in procs:
+            p.join()
+        return times
+
+    alone = min(once(1)[0] for _ in range(repeat))
+    together = min((once(workers) for _ in range(repeat)), key=lambda t: sum(t))
+    return alone, together

@@ -341,6 +341,30 @@ def test_a_campaign_folder_simulates_larger_clusters(serial, tmp_path, capsys):
     assert "--parameters" in capsys.readouterr().err
 
 
+def test_the_benchmark_repeats_its_rounds_and_prints_the_medians(capsys):
+    """--repeat: the whole sequence again (each round's cluster from a cold fork server), one row per
+    round and executor, the medians of the speed-up and of the Monte Carlo's rate."""
+    from rig.campaign import executor
+
+    args = ["bench-campaign", "--configs", "0", "--controllers", "none", "--duration", "5", "--samples", "1",
+            "--workers", "1,2", "--repeat", "2"]
+    assert cli.main(args) == 0
+    out = capsys.readouterr().out
+    assert all(f"{what} round {r}" in out for r in (1, 2) for what in ("(in process)", "(local Dask cluster)", "2 workers"))
+    assert "2 workers over 1, 2 rounds: median" in out and "Monte Carlo runs/min, 2 rounds: median" in out
+    assert "in every round identical: True" in out
+    executor.stop_forkserver()
+    executor.stop_forkserver()  # stopping a stopped one is harmless
+
+
+def test_the_machines_ceiling_is_measured_on_separate_processes():
+    from rig.campaign.scaling import co_run
+
+    alone, together = co_run(2, steps=2000, repeat=1)
+    assert alone > 0 and len(together) == 2 and all(t > 0 for t in together)
+    assert 0.2 < alone / (sum(together) / 2) < 5  # the same work: comparable times, whatever the machine
+
+
 def test_a_folder_of_another_specification_is_refused(serial, capsys):
     before = sorted(p.name for p in (serial / "runs").iterdir())
     ctrl = (serial / "controllers" / "LQGF.npz").read_bytes()
