@@ -99,6 +99,12 @@ def _mesh_geom(spec: mujoco.MjSpec, body: mujoco.MjsBody, name: str, mesh, asset
     body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name, density=density, rgba=STEEL_RGBA)
 
 
+def sandbag_pieces(layout, k: int, bag) -> list[tuple[str, float, float, float]]:
+    """[(geom name, span station m, half width along the span m, share of the mass)] of the
+    configuration's ``k``-th sandbag: one rigid box on the wing segment under its centre."""
+    return [(f"sandbag_{k}", bag.span, bag.footprint / 2, 1.0)]
+
+
 def _box(body: mujoco.MjsBody, name: str, half: tuple[float, float, float], pos, mass: float, rgba=STEEL_RGBA) -> None:
     body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(half), pos=list(pos), mass=mass, rgba=rgba)
 
@@ -269,11 +275,12 @@ def build_spec(params: Parameters, config: Configuration, wing_segments: int | N
     # Sandbags.
     for k, bag in enumerate(config.sandbags, start=1):
         sy = SIDES[bag.wing]
-        seg, p = layout.wing_point(bag.span, bag.chord_fraction)
-        body = spec.body(wing_body(bag.wing, seg))
         a = bag.footprint / 2
-        t = layout.thickness_at(bag.span)
-        _box(body, f"sandbag_{k}", (a, a, BAG_HEIGHT / 2), (p[0], sy * p[1], t / 2 + BAG_HEIGHT / 2), bag.mass, SAND_RGBA)
+        for name, span, half_span, share in sandbag_pieces(layout, k, bag):
+            seg, p = layout.wing_point(span, bag.chord_fraction)
+            t = layout.thickness_at(span)
+            _box(spec.body(wing_body(bag.wing, seg)), name, (a, half_span, BAG_HEIGHT / 2), (p[0], sy * p[1], t / 2 + BAG_HEIGHT / 2),
+                 share * bag.mass, SAND_RGBA)
 
     # Stingers: attachment sites on the wing's underside, grounded housings, armatures.
     for name in STINGERS:
