@@ -83,9 +83,9 @@ class DesignLimitError(ValueError):
 @dataclass(frozen=True)
 class SampledPlant:
     """The aeroelastic model at one airspeed as the loop samples it, states
-    z_k = [x_k (the p-method's), s_{k-1} (4,), c_{k-1} (2,), c_{k-2} (2,)]: z+ = A z + B c,
-    s_k = C z (the accelerometers after the ADXL203 output filter, in/s^2), c the aileron force
-    commands (N); ``Bw`` (n, 4): every stinger's force, held over the sample, as a disturbance
+    z_k = [x_k (the p-method's), s_{k-1} (4,), c_{k-1} (nu,), c_{k-2} (nu,)]: z+ = A z + B c,
+    s_k = C z (the accelerometers after the ADXL203 output filter, in/s^2), c the commanded
+    stingers' forces (N; nu = 2, the aileron pair, unless ``sampled_plant``'s inputs say otherwise); ``Bw`` (n, 4): every stinger's force, held over the sample, as a disturbance
     (N); ``Cz`` (4, n): the stinger attachments' vertical displacement (m)."""
 
     A: np.ndarray
@@ -126,11 +126,15 @@ def aeroelastic_ss(em: emulation.EmulationModel, speed: float, density: float, s
 
 
 def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt: float = DT,
-                  delay_s: float = COMPUTE_DELAY_S) -> SampledPlant:
+                  delay_s: float = COMPUTE_DELAY_S, inputs=AILERONS) -> SampledPlant:
     """The design model at ``speed`` (m/s), sampled as ``rig.analysis.robustness.rig_loop`` models
     the rig's loop: the command computed at t_k reaches the amplifiers ``delay_s`` later (shorter
     than a sample), their current loop blends the previous command into each sample's mean force,
-    the ADXL203's output filter acts per sample on the acceleration at the sampling instant."""
+    the ADXL203's output filter acts per sample on the acceleration at the sampling instant.
+    ``inputs``: the stingers (``STINGERS`` indices) commanded so, default the aileron pair; all
+    four for a replay of a rig record whose gust forces go out the same way (the DAQ's volts are
+    delayed and held as the law's are), their mass-line feedthrough into the accelerometers kept
+    (``Bw`` has none: a disturbance it carries does not reach the accelerometers directly)."""
     from rig.analysis.robustness import AMPLIFIER_BANDWIDTH_HZ, amplifier_blend, held_input_split
     from rig.hardware.accelerometers import BANDWIDTH_HZ
 
@@ -141,12 +145,12 @@ def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt
     C, D = np.asarray(P.C), np.asarray(P.D)
     a = math.exp(-2 * math.pi * BANDWIDTH_HZ * dt)
     g = amplifier_blend(AMPLIFIER_BANDWIDTH_HZ, dt)
-    ail, ny = list(AILERONS), C.shape[0]
-    nx = Ad.shape[0]
+    ail, ny = list(inputs), C.shape[0]
+    nx, nu = Ad.shape[0], len(ail)
     ix, isx = slice(0, nx), slice(nx, nx + ny)
-    ic1, ic2 = slice(nx + ny, nx + ny + 2), slice(nx + ny + 2, nx + ny + 4)
-    n = nx + ny + 4
-    A, B = np.zeros((n, n)), np.zeros((n, 2))
+    ic1, ic2 = slice(nx + ny, nx + ny + nu), slice(nx + ny + nu, nx + ny + 2 * nu)
+    n = nx + ny + 2 * nu
+    A, B = np.zeros((n, n)), np.zeros((n, nu))
     # Over [0, delay) the force of c_{k-1} (blended with c_{k-2}), over [delay, dt) that of c_k (with c_{k-1}).
     A[ix, ix] = Ad
     A[ix, ic1] = (1 - g) * G_old[:, ail] + g * G_new[:, ail]
@@ -157,8 +161,8 @@ def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt
     Cs[:, ix], Cs[:, isx] = (1 - a) * C, a * np.eye(ny)
     Cs[:, ic1], Cs[:, ic2] = (1 - a) * (1 - g) * D[:, ail], (1 - a) * g * D[:, ail]
     A[isx] = Cs
-    B[ic1] = np.eye(2)
-    A[ic2, ic1] = np.eye(2)
+    B[ic1] = np.eye(nu)
+    A[ic2, ic1] = np.eye(nu)
     Bw = np.zeros((n, len(STINGERS)))
     Bw[ix] = G_old + G_new
     Cz = np.zeros((len(STINGERS), n))
@@ -482,15 +486,20 @@ def scheduled(name: str, em: emulation.EmulationModel, nominal: emulation.Emulat
     return lambda U: lqg(model, float(U), density, name=name)
 
 
-def configuration_models(parameters=None):
+def configuration_models(parameters=None, max_mode_hz: float | None = None):
     """(the [aero] density in kg/m^3, config -> that configuration's ``EmulationModel``) of the
-    ``parameters`` file (None: the model's)."""
+    ``parameters`` file (None: the model's); ``max_mode_hz`` (Hz): keep every mode below it in
+    place of ``[aero] max_mode_hz`` (a wider basis for a truncation check, the same pipeline)."""
     import rig
     from rig.aero import ironbird, tunnel
     from rig.model import params as pm
 
+    if max_mode_hz is not None and (isinstance(max_mode_hz, bool) or not isinstance(max_mode_hz, (int, float))
+                                    or not math.isfinite(max_mode_hz) or max_mode_hz <= 0):
+        raise ValueError(f"configuration_models: max_mode_hz {max_mode_hz!r} Hz must be a finite positive frequency")
     prm = pm.load(parameters) if parameters else pm.load()
     aero = ironbird.aero_parameters(prm.source)
+    aero = aero if max_mode_hz is None else {**aero, "max_mode_hz": float(max_mode_hz)}
     setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], [10.0, 20.0])
 
     def model(c: int) -> emulation.EmulationModel:
