@@ -114,7 +114,8 @@ for side in (0, 1):
     keep = t >= 2.0
     for f in FREQ:
         r = [amplitude(y[keep, c], f, t[keep]) / amplitude(s[keep, c], f, t[keep]) for c in range(4)]
-        print(f"  {('left', 'right')[side]:5s} aileron {f:5.3f} Hz: " + "  ".join(f"a{c + 1} {abs(x):.3f} {np.degrees(np.angle(x)):+5.1f} deg" for c, x in enumerate(r))
+        ratios = "  ".join(f"a{c + 1} {abs(x):.3f} {np.degrees(np.angle(x)):+5.1f} deg" for c, x in enumerate(r))
+        print(f"  {('left', 'right')[side]:5s} aileron {f:5.3f} Hz: {ratios}"
               + f"   (model |P| {' '.join(f'{abs(amplitude(s[keep, c], f, t[keep])) / AMP_N:.1f}' for c in range(4))} in/s^2 per N)")
 print(f"  [{time.time() - t0:.0f} s]")
 
@@ -165,6 +166,12 @@ for seed in range(1, RIG_SEEDS + 1):
     with h5py.File(r.files[0]) as h:
         meta = json.loads(h.attrs["metadata"])
         coil, y = h["channels/coil_force_n"][:], h["channels/accel_in_s2"][:]
+        enc = h["channels/encoder_m"][:] - h["tare/encoder_m"][:].mean(axis=0)
+    if seed == 1:  # the campaign's run: its envelope per period from the burst's end, against the law's floor
+        P, b = int(round(2 * np.pi / abs(complex(*meta["watched_root_1_s"]).imag) / S.DT)), int(round(meta["burst_s"] / S.DT))
+        rms = [np.sqrt(np.sum(enc[k:k + P].std(axis=0) ** 2)) * 1e3 for k in range(b, len(enc) - P + 1, P)]
+        print(f"  seed 1's encoders, RMS per period from the burst's end (mm, the four's powers summed): {' '.join(f'{v:.3f}' for v in rms)}; "
+              f"the law's predicted floor {np.sqrt(np.sum(np.square(meta['encoder_noise_floor_m']))) * 1e3:.3f} mm")
     n, burst_end = int(round(meta["duration_s"] / S.DT)), int(round(meta["burst_s"] / S.DT))
     gust = np.zeros((n, 2))
     gust[:burst_end] = coil[:burst_end, [0, 2]]  # the gust pair's coil force (N): the burst as the rig applied it
@@ -176,7 +183,10 @@ for seed in range(1, RIG_SEEDS + 1):
     rel = np.std(y - replay - noise[:len(y)]) / np.std(noise[:len(y)])
     print(f"  seed {seed}: rig {r.status}, growth {r.growth_rate:+.4f} 1/s at {r.frequency_hz:.3f} Hz | "
           f"model with this run's sensor noise: {verdict(*model_run(noise, gust, meta))} (record - replay - noise: {rel:.3f} of the noise)")
-print(f"  the model's watched root {complex(*meta['watched_root_1_s']).real:+.4f} 1/s  [{time.time() - t0:.0f} s]")
+poles = S.closed_loop_poles(em, V, rho, law)
+near = sorted((q for q in poles[np.isfinite(poles)] if q.imag > 0 and 0.6 < q.imag / (2 * np.pi) < 0.75), key=lambda q: q.imag)
+print(f"  the model's watched root {complex(*meta['watched_root_1_s']).real:+.4f} 1/s; its closed-loop poles at 0.6-0.75 Hz: "
+      + ", ".join(f"{q.imag / (2 * np.pi):.3f} Hz {q.real:+.4f} 1/s" for q in near) + f"  [{time.time() - t0:.0f} s]")
 L = np.linalg.cholesky(emulation.accelerometer_noise_in_s2())
 fits, stops = [], 0
 for seed in range(MODEL_SEEDS):  # the thesis's noise alone (no walk or drift), other draws

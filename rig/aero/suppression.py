@@ -85,8 +85,9 @@ class SampledPlant:
     """The aeroelastic model at one airspeed as the loop samples it, states
     z_k = [x_k (the p-method's), s_{k-1} (4,), c_{k-1} (nu,), c_{k-2} (nu,)]: z+ = A z + B c,
     s_k = C z (the accelerometers after the ADXL203 output filter, in/s^2), c the commanded
-    stingers' forces (N; nu = 2, the aileron pair, unless ``sampled_plant``'s inputs say otherwise); ``Bw`` (n, 4): every stinger's force, held over the sample, as a disturbance
-    (N); ``Cz`` (4, n): the stinger attachments' vertical displacement (m)."""
+    stingers' forces (N; nu = 2, the aileron pair, unless ``sampled_plant``'s ``inputs`` say
+    otherwise); ``Bw`` (n, 4): every stinger's force, held over the sample, as a disturbance (N);
+    ``Cz`` (4, n): the stinger attachments' vertical displacement (m)."""
 
     A: np.ndarray
     B: np.ndarray
@@ -140,6 +141,8 @@ def sampled_plant(em: emulation.EmulationModel, speed: float, density: float, dt
 
     if not (0 <= delay_s < dt):
         raise ValueError(f"command delay {delay_s!r} s: the design model needs 0 <= delay < one sample ({dt} s)")
+    if not inputs or len(set(inputs)) != len(inputs) or not set(inputs) <= set(range(len(STINGERS))):
+        raise ValueError(f"sampled plant inputs {inputs!r}: expected distinct stinger indices 0-{len(STINGERS) - 1}")
     P = aeroelastic_ss(em, speed, density, stingers=range(len(STINGERS)))
     Ad, G_old, G_new = held_input_split(P, dt, delay_s)
     C, D = np.asarray(P.C), np.asarray(P.D)

@@ -34,6 +34,9 @@ def test_a_plant_with_every_stinger_commanded_is_the_aileron_loop_plus_the_gust_
     nx = p4.A.shape[0] - 4 - 8
     np.testing.assert_allclose(p4.C[:, nx + 4:nx + 8], (1 - a) * (1 - g) * D, rtol=1e-12)
     assert np.max(np.abs(D[:, [0, 2]])) > 0.1 * np.max(np.abs(D[:, [1, 3]]))
+    for bad in ((), (1, 1), (0, 4)):
+        with pytest.raises(ValueError, match="sampled plant inputs"):
+            S.sampled_plant(em, U, rho, inputs=bad)
 
 
 def test_configuration_models_keep_every_mode_below_the_asked_frequency(emulation_model):
