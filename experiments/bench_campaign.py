@@ -146,10 +146,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| Monte Carlo, {args.samples} draws (+ nominal), {counts[-1]} workers{tag} | {wall:.1f} | "
                   f"{_design(result.loops):.1f} | {result.counts['wall_s']:.1f} | {len(result.summaries) / wall * 60:.1f} | - | {_cpu(result.counts)} |")
     if args.co_run == "on":
-        w = counts[-1]
-        alone, together = co_run(w)
+        w, steps, tries = counts[-1], 60_000, 3
+        alone, together = co_run(w, steps, tries)
         eff = alone / (sum(together) / len(together))
-        print(f"| the machine: bare stepping, 60000 steps, best of 3, 1 process alone / {w} at once (CPU s) | {alone:.2f} / "
+        print(f"| the machine: bare stepping, {steps} steps, best of {tries}, 1 process alone / {w} at once (CPU s) | {alone:.2f} / "
               f"{' '.join(f'{t:.2f}' for t in together)} | - | - | - | **{w * eff:.2f}x** at most "
               f"({eff * 100:.0f} % per process) | - | - |")
     if args.repeat > 1:
@@ -162,8 +162,9 @@ def main(argv: list[str] | None = None) -> int:
     results = rounds[0][0]
     print(f"\ntables from {', '.join(map(str, counts))} workers{' in every round' if args.repeat > 1 else ''} identical: {same}")
     print("(wall times include controller design and, for the cluster, starting its worker processes; CPU: user + system "
-          "time of this process and of the cluster's workers, which the machine's load does not move much; the machine's "
-          "row: the speed-up no scheduling can beat here, workers x a process's speed when they all step at once)")
+          "time of this process and of the cluster's workers, which the machine's load does not move much"
+          + ("; the machine's row: the speed-up no scheduling can beat here, workers x a process's speed when they all "
+             "step at once)" if args.co_run == "on" else ")"))
     if args.simulate:
         _print_simulated(results, args.simulate)
     return 0 if same else 1
