@@ -23,8 +23,9 @@ On one model (the article with the rig's stiction applied), measures
   forces through the calibration lookup), the same chirp on the gusts (goal <= 1.5x).
 Each as physics steps per second, real-time factor (simulated s per CPU s, tare included) and
 cost ratio to bare stepping (time per physics step / bare's), in CPU time (``time.process_time``,
-best of ``--repeat``: every row runs on one thread, and CPU time is the least disturbed by other
-load on a shared machine). Goal: closed loop <= 1.5x.
+best of ``--repeat`` rounds, each round running every row once in turn: every row runs on one
+thread, CPU time is the least disturbed by other load on a shared machine, and the interleaving
+lets a drift of the machine's speed reach both sides of a ratio alike). Goal: closed loop <= 1.5x.
 
 The default article carries selective mass scaling (``rig.model.mass_scaling``) at the parameter
 file's 0.5 ms step. ``--unscaled``: the same rows on the comparison candidate, the article built
@@ -44,7 +45,6 @@ import argparse
 import os
 import platform
 import sys
-import time
 
 import mujoco
 
@@ -54,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", type=int, default=0, help="configuration 0-6 (default 0)")
     p.add_argument("--duration", type=float, default=10.0, help="experiment length (s, default 10)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--repeat", type=int, default=3, help="best of this many timings per row (default 3)")
+    p.add_argument("--repeat", type=int, default=3, help="best of this many rounds, every row once per round (default 3)")
     p.add_argument("--timestep", type=float, default=None, help="override the physics step (s; default the parameter file's)")
     p.add_argument("--wind-tunnel", type=float, default=25.0, help="air speed of the wind-tunnel rows (m/s, default 25; 0: no such rows)")
     p.add_argument("--unscaled", action="store_true",
@@ -105,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     from rig.model import configurations, params
     from rig import experiment
     from rig.experiment import signals
+    from rig.analysis import step_benchmark
     from rig.model.build import build_article
 
     prm = params.load()
@@ -124,20 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     samples = rig.n_tare + int(round(args.duration * rig.rate_hz))
     steps = samples * rig.substeps
     h = m.opt.timestep
-    rows = []
-
-    def row(name: str, wall: float, status: str = "") -> None:
-        rows.append((name, wall, status))
-
-    def best(fn) -> tuple[float, str]:
-        """Shortest of ``repeat`` timings in CPU time (process_time: single-threaded rows, the least
-        disturbed by other load on a shared machine)."""
-        out = []
-        for _ in range(max(1, args.repeat)):
-            t = time.process_time()
-            status = fn()
-            out.append((time.process_time() - t, status))
-        return min(out)
+    cases = []  # (name, fn): fn() -> status, or (status, physics steps it ran)
 
     def bare_one_call() -> str:
         data = rig.article_data()
@@ -175,29 +163,29 @@ def main(argv: list[str] | None = None) -> int:
             mujoco.mj_step(m, data)
         return "ok" if data.time > (steps - 1) * h else "reset"
 
-    row("bare mj_step (one call)", *best(bare_one_call))
-    row(f"bare mj_step(nstep={rig.substeps}) per sample", *best(bare_per_sample))
-    row("bare, driven by the chirp's coil forces", *best(bare_driven))
-    row("bare, driven, sensors on last substep", *best(bare_driven_quiet))
+    cases += [("bare mj_step (one call)", bare_one_call), (f"bare mj_step(nstep={rig.substeps}) per sample", bare_per_sample),
+              ("bare, driven by the chirp's coil forces", bare_driven), ("bare, driven, sensors on last substep", bare_driven_quiet)]
     for name, ctrl, fast in (("open loop (rollout)", None, True), ("open loop (per-sample loop)", None, False),
                              ("closed loop (10-state controller)", experiment.random_stable_controller(10, seed=args.seed), False)):
-        row(name, *best(lambda: rig.run(volts, ctrl, args.duration, seed=args.seed, rollout=fast).status))
+        cases.append((name, lambda ctrl=ctrl, fast=fast: rig.run(volts, ctrl, args.duration, seed=args.seed, rollout=fast).status))
     if args.wind_tunnel > 0:
         from rig.aero.bench_rows import air_rows
 
-        rows += air_rows(prm, article, rig, args.wind_tunnel, volts, args.duration, args.seed, best)
+        cases += air_rows(prm, article, rig, args.wind_tunnel, volts, args.duration, args.seed)
+    rows = step_benchmark.timed_rows(cases, args.repeat, steps)
 
     bare = rows[0][1] / steps
     sim_s = steps * h
     print(f"ironbird bench: configuration {config.id}, {args.duration:g} s + {rig.n_tare / rig.rate_hz:g} s tare, "
           f"{steps} physics steps of {h * 1e3:g} ms ({rig.substeps} per 500 Hz sample), nv = {m.nv}")
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, mujoco {mujoco.__version__}")
-    print(f"CPU time (process_time), best of {args.repeat}")
+    print(f"CPU time (process_time), best of {args.repeat} rounds, the rows interleaved in each")
     print()
-    print(f"| {'run':<40} | {'CPU (s)':>8} | {'steps/s':>9} | {'real-time factor':>16} | {'ratio to bare':>13} | status")
-    print(f"|{'-' * 42}|{'-' * 10}|{'-' * 11}|{'-' * 18}|{'-' * 15}|-------")
+    w = max(len(name) for name, _, _ in rows)
+    print(f"| {'run':<{w}} | {'CPU (s)':>8} | {'steps/s':>9} | {'real-time factor':>16} | {'ratio to bare':>13} | status")
+    print(f"|{'-' * (w + 2)}|{'-' * 10}|{'-' * 11}|{'-' * 18}|{'-' * 15}|-------")
     for name, wall, status in rows:
-        print(f"| {name:<40} | {wall:8.3f} | {steps / wall:9.0f} | {sim_s / wall:16.2f} | {wall / steps / bare:13.2f} | {status}")
+        print(f"| {name:<{w}} | {wall:8.3f} | {steps / wall:9.0f} | {sim_s / wall:16.2f} | {wall / steps / bare:13.2f} | {status}")
     names = [r[0] for r in rows]
     closed_row = rows[names.index("closed loop (10-state controller)")]
     closed = closed_row[1] / steps / bare

@@ -153,7 +153,8 @@ class InterlockMonitor:
                 i = int(np.argmax(self.sat_count))
                 raise InterlockTrip(f"accelerometer {i + 1} saturated for {self.sat_count[i] / self.rate_hz:.3f} s within "
                                     f"{self.sat_window / self.rate_hz:g} s (t = {k / self.rate_hz:.4f} s)")
-        beyond = np.abs(encoder_m).max() >= self.half_stroke
+        e, hs = encoder_m.tolist(), self.half_stroke  # Python floats: numpy's per-call cost dominates at 4 values
+        beyond = max(e) >= hs or min(e) <= -hs
         if beyond:
             over = np.abs(encoder_m) >= self.half_stroke
             self.hits += over & ~self.over  # a hit is an arrival at the end stop

@@ -403,7 +403,7 @@ class Rig:
                     opt.disableflags = flags
                     mujoco.mj_step(m, data)
                 t_end += nstep * h
-                if was_reset(data.time, t_end, h):
+                if data.time < t_end - 0.5 * h:  # was_reset on floats
                     raise _Abort(f"MuJoCo reset the unstable simulation {_when((j - n_tare) * self.dt)}")
                 if progress is not None and j % 500 == 0:
                     progress(j, total)

@@ -140,11 +140,13 @@ class BankSampler:
         same IEEE operations as the block form, without numpy's per-call cost on 4 values."""
         g = [x / G for x in accel_m_s2.tolist()]
         saturated = None
-        if not all(-RANGE_G <= x <= RANGE_G for x in g):  # also catches NaN
-            if not all(math.isfinite(x) for x in g):
-                raise FloatingPointError("non-finite acceleration")
-            saturated = np.array([abs(x) > RANGE_G for x in g])
-            g = [min(max(x, -RANGE_G), RANGE_G) for x in g]
+        for x in g:
+            if not -RANGE_G <= x <= RANGE_G:  # also catches NaN: the rare path, checked whole
+                if not all(math.isfinite(x) for x in g):
+                    raise FloatingPointError("non-finite acceleration")
+                saturated = np.array([abs(x) > RANGE_G for x in g])
+                g = [min(max(x, -RANGE_G), RANGE_G) for x in g]
+                break
         a, b, y = self.a, self.b, self.y
         self.y = y = g if y is None else [b * gi + a * yi for gi, yi in zip(g, y)]
         return quantize_values([c + s * yi for c, s, yi in zip(self.additive[j].tolist(), self._sens, y)]), saturated

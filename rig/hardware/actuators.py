@@ -195,7 +195,8 @@ class DriveStepper:
         for v, c, (gain, limit, kf, dz, a, g) in zip(q, self.current, self._units):
             live = abs(v) - dz
             live = (1.0 if v > 0 else -1.0 if v < 0 else 0.0) * (live if live > 0.0 else 0.0)
-            i_ref = min(max(gain * live, -limit), limit)
+            i_ref = gain * live
+            i_ref = -limit if i_ref < -limit else limit if i_ref > limit else i_ref  # min/max calls cost twice this
             d = c - i_ref
             current.append(i_ref + d * a)
             forces.append(kf * (i_ref + d * g))
@@ -399,7 +400,7 @@ class DeadzoneInverse:
     @staticmethod
     def _volts(d: float, k: float, f: float) -> float:
         v = math.copysign(d + abs(f) / k, f) if f != 0 else 0.0
-        return min(max(v, -RANGE_V), RANGE_V)
+        return -RANGE_V if v < -RANGE_V else RANGE_V if v > RANGE_V else v
 
     def __call__(self, u: np.ndarray) -> tuple[float, float]:
         (d0, k0), (d1, k1) = self.models

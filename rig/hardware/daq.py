@@ -70,8 +70,13 @@ def quantize_sample(volts: np.ndarray) -> np.ndarray:
 
 def quantize_values(volts) -> list[float]:
     """``quantize_sample`` on a few finite Python floats, as Python floats: the same IEEE
-    operations (round half to even, clamp, scale), without numpy's per-call cost on 4 values."""
-    return [min(max(round(v / _LSB), _CODE_LO), _CODE_HI) * _LSB for v in volts]
+    operations (round half to even, clamp, scale), without numpy's per-call cost on 4 values.
+    One explicit loop: the clamp as comparisons, not ``min``/``max`` calls, halves its cost."""
+    out = []
+    for v in volts:
+        c = round(v / _LSB)
+        out.append((_CODE_LO if c < _CODE_LO else _CODE_HI if c > _CODE_HI else c) * _LSB)
+    return out
 
 
 class OutputStage:
@@ -84,11 +89,13 @@ class OutputStage:
 
     def __call__(self, wanted) -> list[float]:
         w = [float(x) for x in wanted]
-        if not all(-RANGE_V <= x <= RANGE_V for x in w):  # also catches NaN
-            if not all(math.isfinite(x) for x in w):
-                raise DriveLimitError("non-finite drive requested (controller or disturbance output)")
-            self.clipped += 1
-            w = [min(max(x, -RANGE_V), RANGE_V) for x in w]
+        for x in w:
+            if not -RANGE_V <= x <= RANGE_V:  # also catches NaN: the rare path, checked whole
+                if not all(math.isfinite(x) for x in w):
+                    raise DriveLimitError("non-finite drive requested (controller or disturbance output)")
+                self.clipped += 1
+                w = [min(max(x, -RANGE_V), RANGE_V) for x in w]
+                break
         return quantize_values(w)
 
 

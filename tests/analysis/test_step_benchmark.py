@@ -34,3 +34,20 @@ def test_the_committed_setting_starts_the_solver_cold(prm, configs):
     m = build_article(prm, configs[0]).model
     assert m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_WARMSTART
     assert prm["simulation"]["solver_warmstart"] == 0
+
+
+def test_the_bench_interleaves_its_rows_and_charges_a_stopped_run_per_step():
+    calls = []
+
+    def case(name, out):
+        def fn():
+            calls.append(name)
+            return out
+        return fn
+
+    rows = sb.timed_rows([("a", case("a", "ok")), ("b", case("b", ("aborted: x", 50))), ("c", case("c", ("ok", 100)))], 3, 100)
+    assert calls == ["a", "b", "c"] * 3  # every round runs each row once, in turn
+    by = {name: (cpu, status) for name, cpu, status in rows}
+    assert [r[0] for r in rows] == ["a", "b", "c"] and by["a"][1] == by["c"][1] == "ok"
+    assert by["b"][1] == "aborted: x (CPU scaled from its 50 of 100 steps)"
+    assert all(cpu >= 0 for cpu, _ in by.values())
