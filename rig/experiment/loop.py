@@ -127,6 +127,12 @@ class Rig:
         self.substeps = int(round(self.dt / h))
         if self.substeps < 1 or not math.isclose(self.substeps * h, self.dt, rel_tol=1e-9):
             raise RigInputError(f"physics step {h} s does not divide the DAQ sample period {self.dt} s")
+        hook_substeps = getattr(physics_hook, "substeps", None)  # a hook that counts the sample's physics steps
+        if hook_substeps is not None and int(hook_substeps) != self.substeps:
+            name = getattr(physics_hook, "name", type(physics_hook).__name__)
+            raise RigInputError(f"physics hook {name!r} counts {hook_substeps} physics steps per sample; this rig takes "
+                                f"{self.substeps} ({self.model.opt.timestep * 1e3:g} ms steps at {self.rate_hz:g} Hz): "
+                                f"build it with substeps={self.substeps} (Rig.substeps)")
         steps = delay_s / h if isinstance(delay_s, (int, float)) and math.isfinite(delay_s) else -1.0
         if steps < 0:
             raise RigInputError(f"computational delay of {delay_s!r} s: must be a non-negative number of seconds")

@@ -733,3 +733,18 @@ class _NullHook:
 
     def apply(self, model, data, i):
         data.qfrc_applied[:] = 0.0
+
+
+def test_a_hook_counting_other_substeps_is_refused_before_the_run(rig):
+    class Hook:  # as emulation.SampledHook built for the unscaled 0.25 ms model
+        name, substeps = "sampled tunnel", 2 * rig.substeps
+
+        def reset(self, model, data): ...
+
+        def apply(self, model, data, i): ...
+
+    with pytest.raises(experiment.RigInputError, match=rf"'sampled tunnel' counts {2 * rig.substeps} physics steps per sample; "
+                                                       rf"this rig takes {rig.substeps} .*substeps={rig.substeps}"):
+        experiment.Rig(rig.article, physics_hook=Hook())
+    Hook.substeps = rig.substeps
+    assert experiment.Rig(rig.article, physics_hook=Hook()).substeps == rig.substeps
