@@ -19,7 +19,10 @@ the interlock) above, and the zero interpolated between the bracketing pair
    controller the model cannot close), 0.97 and 1.03 V_f.
 2. Both on one side: extend past the last speed toward the secant's zero of the growth rate
    (+2 %), in steps of at least 3 % and at most 15 %, downward alike; a bracket wider than 7 %
-   is narrowed at the secant's zero of its pair. At most ``max_runs`` runs per series.
+   is narrowed at the secant's zero of its pair. At most ``max_runs`` speeds per series.
+   With a law on, a speed whose first run reads growth from a fit is run again at the next two
+   seeds and its side is the vote of the three (``flutter_search``: the law damps the response into
+   the sensor noise, and one noise realisation can read growth); the open loop is not voted.
 3. No instability up to the maximum: the series reports the highest stable speed as a lower
    bound (``method`` says so); unstable at every speed run down to half V_f, an upper bound.
 
@@ -53,12 +56,12 @@ import numpy as np
 from rig.aero import law_on, suppression, wind_tunnel as wt
 from rig.campaign import driver, executor, runs
 from rig.campaign.flutter_search import (CROSSING, DESIGN_LIMIT, FIRST_PAIR, JUST_ABOVE, MAX_FACTOR, MAX_RUNS,  # noqa: F401 - the campaign's names
-    MAX_STEP, MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, Series, speed_of)
+    MAX_STEP, MIN_STEP, OPEN_LOOP, STABLE_START, TIGHT, VOTE_SEEDS, Series, seed_of, speed_of)
 from rig.io import atomic_path, atomic_write_text
 from rig.tables import write_csv
 
 HEADER = ("config", "mode", "controller", "flutter_speed_m_s", "flutter_frequency_hz", "method")
-POINT_HEADER = (*wt.WIND_TUNNEL_HEADER, "run_status", "run_key")
+POINT_HEADER = (*wt.WIND_TUNNEL_HEADER, "run_status", "run_key", "seed")
 PREDICTION_STEP = 0.05  # x V_f, the closed-loop prediction's speed grid
 FORMAT_VERSION = 2  # 2: the points record their force lookup (a law's commands through the deadzone inverse)
 # How a law-on run is excited and judged (rig.aero.law_on: the burst sized to the law's noise floor
@@ -332,18 +335,20 @@ def execute_point(task: dict) -> dict:
 
 # ------------------------------------------------------------------ client side
 
-def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: Inputs) -> tuple[dict, str]:
-    """(the point's fields, its key)."""
+def point_spec(series: Series, speed: float, spec: FlutterCampaignSpec, inputs: Inputs, seed: int | None = None) -> tuple[dict, str]:
+    """(the point's fields, its key) at ``seed`` (None: the campaign's; a vote's runs take others,
+    ``flutter_search``)."""
+    seed = int(spec.seed if seed is None else seed)
     ctrl = inputs.controllers[series.controller]
     pt = {"kind": "wind-tunnel point", "config": series.config, "configuration": inputs.configurations[series.config],
           "mode": series.mode, "controller": series.controller, "controller_digest": ctrl["digest"], "speed_m_s": float(speed),
-          "decay_s": float(spec.decay_s), "seed": int(spec.seed), "force_lookup": law_on.law_force_lookup(series.controller, series.mode),
+          "decay_s": float(spec.decay_s), "seed": seed, "force_lookup": law_on.law_force_lookup(series.controller, series.mode),
           **({} if series.controller == OPEN_LOOP else {"law_verdict": LAW_VERDICT}),
           **({"law_design": LAW_DESIGN[series.controller]} if series.controller in LAW_DESIGN else {}),
           **({"emulation_drive": EMULATION_DRIVE} if series.mode == "emulated" else {}),
           "interlock_growth": INTERLOCK_GROWTH, "parameters_digest": inputs.parameters_digest,
           "files_digest": inputs.files_digest, "rig_version": runs.rig_version(), "format_version": FORMAT_VERSION}
-    name = f"cfg{series.config}_{series.mode}_{series.controller}_{speed:.4g}".replace(".", "p")
+    name = f"cfg{series.config}_{series.mode}_{series.controller}_{speed:.4g}".replace(".", "p") + ("" if seed == spec.seed else f"_s{seed}")
     return pt, f"{name}_{runs.digest(pt)[:16]}"
 
 
@@ -354,7 +359,9 @@ def manifest(spec: FlutterCampaignSpec, inputs: Inputs) -> dict:
     return {"kind": "flutter campaign", "decay_s": float(spec.decay_s), "seed": int(spec.seed),
             "parameters_digest": inputs.parameters_digest, "files_digest": inputs.files_digest,
             "search": {"first_pair": FIRST_PAIR, "just_above": JUST_ABOVE, "stable_start": STABLE_START, "steps": [MIN_STEP, MAX_STEP],
-                       "tight": TIGHT},
+                       "tight": TIGHT, "law_on_vote": {"seeds": VOTE_SEEDS, "on": "the first run's growth read from a fit (growing, or "
+                       "stopped on the growing-response rule)", "side": "decaying when more records decay than grow; not identified: no vote; "
+                       "tie: growing", "rate": "the majority's upper median"}},
             "format_version": FORMAT_VERSION}
 
 
@@ -435,13 +442,13 @@ def run_flutter_campaign(spec: FlutterCampaignSpec, progress: Callable[[str], No
                 for label in inputs.controllers:
                     v, _, why = p["loops"][label]
                     series.append(Series(c, mode, label, p["v_f"], v, v is None and why.startswith("model stable"),
-                                         int(spec.max_runs), float(spec.max_factor)))
+                                         int(spec.max_runs), float(spec.max_factor), seed=int(spec.seed)))
         base = _task_base(inputs, spec)
         while True:
             todo, owners = [], []
             for s in series:
-                for v in s.next_speeds():
-                    pt, key = point_spec(s, v, spec, inputs)
+                for v, seed in s.next_runs():
+                    pt, key = point_spec(s, v, spec, inputs, seed)
                     stored = store.load(key)
                     if stored is not None:
                         s.points.append(stored)
@@ -450,7 +457,7 @@ def run_flutter_campaign(spec: FlutterCampaignSpec, progress: Callable[[str], No
                         todo.append({**base, "point": pt, "key": key})
                         owners.append(s)
             if not todo:
-                if not any(s.next_speeds() for s in series):
+                if not any(s.next_runs() for s in series):
                     break
                 continue
             for i, result in pool.run(execute_point, todo, names=[t["key"] for t in todo]):
@@ -464,7 +471,9 @@ def run_flutter_campaign(spec: FlutterCampaignSpec, progress: Callable[[str], No
                 else:
                     s.points.append(summ)
                 counts["ran"] += 1
-                say(f"cfg {s.config} {s.mode} {s.controller} {summ['point']['speed_m_s']:.3f} m/s: {summ['status']}, "
+                seed = summ["point"]["seed"]
+                say(f"cfg {s.config} {s.mode} {s.controller} {summ['point']['speed_m_s']:.3f} m/s"
+                    f"{'' if seed == spec.seed else f' (seed {seed}, a vote)'}: {summ['status']}, "
                     f"growth {summ['growth_rate_1_s']:+.4f} 1/s ({summ['wall_s']:.1f} s)")
     finally:
         pool.close()
@@ -472,7 +481,8 @@ def run_flutter_campaign(spec: FlutterCampaignSpec, progress: Callable[[str], No
     counts["cpu_s"] = sum(p.get("cpu_s", math.nan) for s in series for p in s.points)  # the requested series' runs, reused ones too
     rows = [s.result() for s in series]
     points = [(s.config, s.mode, s.controller, p["point"]["speed_m_s"], *(_blank(p[k]) for k in ("frequency_hz", "damping_ratio", "growth_rate_1_s")),
-               p["status"], p["run_status"], p["key"]) for s in series for p in sorted(s.points, key=speed_of)]
+               p["status"], p["run_status"], p["key"], seed_of(p, spec.seed)) for s in series
+              for p in sorted(s.points, key=lambda q: (speed_of(q), seed_of(q, spec.seed)))]
     files = [write_csv(out / "flutter_campaign.csv", HEADER, rows), write_csv(out / "wind_tunnel.csv", POINT_HEADER, points)]
     where = f"Dask scheduler {spec.scheduler}" if spec.scheduler else f"{pool.workers} worker process(es)"
     return FlutterCampaignResult(spec, rows, points, series, preds, counts, files, where)

@@ -3,8 +3,25 @@ which speeds to run next from the points run so far, and the result they give.
 
 A point is a run's summary: ``point.speed_m_s`` (m/s), ``status`` (``wind_tunnel``'s: decaying,
 growing, stopped by the interlock..., not identified), ``growth_rate_1_s`` (1/s, nan when none was
-fitted), ``frequency_hz``, ``run_status`` (the rig's). Pure functions of the points: a campaign
-rerun with the same stored points walks the same speeds.
+fitted), ``frequency_hz``, ``run_status`` (the rig's), ``point.seed`` (the run's noise seed; absent:
+the series' seed). Pure functions of the points: a campaign rerun with the same stored points walks
+the same speeds and asks for the same seeds.
+
+**The law-on vote.** With a suppression law on, the law damps the response into the accelerometer
+noise floor within a couple of periods, and a growth verdict read there rests on one realisation
+of the noise (the on-line growth rule can read a swell of the noise as growth). So in a law-on
+series (controller != ``OPEN_LOOP``) a speed whose run at the series' seed s reads growth from a
+fit (status ``growing``, or stopped by the interlock's growing-response rule) is run again at
+seeds s+1 .. s+``VOTE_SEEDS``-1, each run stopped by its own interlock as any, and the speed's side
+is the vote of its records: decaying only when more records decay than grow (a stop of any kind
+counts as growing, a record not identified casts no vote, a tie is growing, the conservative
+side). An amplitude stop (saturation, a stroke limit) is evidence in the response's amplitude, not
+a fit in the floor, and is not re-run; neither is a decaying verdict (a false decay would need the
+noise to hide a growth the burst starts well above the floor). The open loop is not voted: near its
+flutter its record stands well above the noise floor for the whole decay. The speed's growth rate
+(for the secant and the crossing) is its majority side's upper median (the median of three; of two,
+the larger: on either side of the crossing the one that moves it down). ``max_runs`` counts speeds,
+not records: a vote does not shorten the search.
 """
 
 from __future__ import annotations
@@ -29,12 +46,40 @@ MAX_RUNS = 4
 MAX_FACTOR = 2.0  # the search's maximum, x V_f
 MIN_FACTOR = 0.5  # and its minimum
 SPEED_DECIMALS = 3  # speeds run to the mm/s: the keys do not depend on the last bits of a prediction
+VOTE_SEEDS = 3  # records at a law-on speed whose first run read growth from a fit: the vote's size
 
 
 def _side(p: dict) -> int:
     """-1 below flutter (decaying, also to a law's noise floor within a period), +1 above (growing or stopped by the interlock), 0 unknown."""
     s = p["status"]
     return -1 if s.startswith("decaying") else 1 if (s == "growing" or s.startswith("stopped by the interlock")) else 0
+
+
+def growth_verdict(p: dict) -> bool:
+    """The run read growth from a fit of its decay: ``growing``, or stopped by the interlock's growing-response
+    rule (not by an amplitude limit: saturation, stroke)."""
+    s = p["status"]
+    return s == "growing" or (s.startswith("stopped by the interlock") and "growing response" in (s + p.get("run_status", "")))
+
+
+def seed_of(p: dict, default: int) -> int:
+    return int(p["point"].get("seed", default))
+
+
+def _vote_rank(p: dict) -> float:
+    g = p["growth_rate_1_s"]
+    return g if math.isfinite(g) else math.inf if _side(p) > 0 else -math.inf  # a stop: fastest; a fall to the floor: slowest
+
+
+def voted(records: list[dict]) -> tuple[int, dict]:
+    """(side, the record standing for the speed) from one speed's records: decaying (-1) when more
+    decay than grow (a record not identified casts no vote; a tie is growing); the majority's upper
+    median by growth rate (a stop ranks fastest, a fall to the floor slowest)."""
+    down = [p for p in records if _side(p) < 0]
+    up = [p for p in records if _side(p) > 0]
+    side, majority = (-1, down) if len(down) > len(up) else (1, up)
+    ranked = sorted(majority, key=_vote_rank)
+    return side, ranked[len(ranked) // 2]
 
 
 def _secant_zero(a: dict, b: dict) -> float | None:
@@ -75,9 +120,10 @@ class Series:
     predicted_stable: bool  # the model's loop is stable up to the maximum
     max_runs: int = MAX_RUNS
     max_factor: float = MAX_FACTOR
-    points: list[dict] = field(default_factory=list)  # point summaries
+    points: list[dict] = field(default_factory=list)  # point summaries, every seed's
     failed: str | None = None
     design_limit: float | None = None  # m/s: the law has no design there, the search ends below it
+    seed: int = 1  # the campaign's: every speed's first run; a vote's runs take the next ones
 
     @property
     def v_max(self) -> float:
@@ -87,12 +133,51 @@ class Series:
     def v_min(self) -> float:
         return MIN_FACTOR * self.v_f
 
+    def primaries(self) -> list[dict]:
+        """Each speed's run at the series' seed, by speed."""
+        return sorted((p for p in self.points if seed_of(p, self.seed) == self.seed), key=speed_of)
+
+    def _votes(self, p: dict) -> list[dict] | None:
+        """A primary's vote, its records by seed (the missing ones absent); None when it is not voted."""
+        if self.controller == OPEN_LOOP or not growth_verdict(p):
+            return None
+        seeds = range(self.seed, self.seed + VOTE_SEEDS)
+        at = {seed_of(q, self.seed): q for q in self.points if speed_of(q) == speed_of(p) and seed_of(q, self.seed) in seeds}
+        return [at[k] for k in seeds if k in at]
+
+    def pending(self) -> list[tuple[float, int]]:
+        """(speed m/s, seed) of the votes' runs still to run."""
+        out = []
+        for p in self.primaries():
+            votes = self._votes(p)
+            if votes is not None:
+                have = {seed_of(q, self.seed) for q in votes}
+                out += [(speed_of(p), k) for k in range(self.seed, self.seed + VOTE_SEEDS) if k not in have]
+        return out
+
+    def decided(self) -> list[tuple[int, dict, list[dict] | None]]:
+        """Per speed run, by speed: (side, the record standing for it, the vote's records or None)."""
+        out = []
+        for p in self.primaries():
+            votes = self._votes(p)
+            out.append((_side(p), p, None) if votes is None else (*voted(votes), votes))
+        return out
+
     def known(self) -> list[dict]:
-        return sorted((p for p in self.points if _side(p) != 0), key=speed_of)
+        """The speeds whose side is told, one record each (a vote's: ``voted``, over the records run so far), by speed."""
+        return [p for side, p, _ in self.decided() if side != 0]
+
+    def next_runs(self) -> list[tuple[float, int]]:
+        """(speed m/s, seed) of the runs to run next: a pending vote's, else the search's next speeds at
+        the series' seed; [] when the search is over."""
+        if self.failed is not None:
+            return []
+        return self.pending() or [(v, self.seed) for v in self.next_speeds()]  # a design limit ends the speeds, not a vote
 
     def next_speeds(self) -> list[float]:
-        """The speeds (m/s) to run next; [] when the search is over."""
-        if self.failed is not None or self.design_limit is not None:
+        """The new speeds (m/s) to run next at the series' seed; [] when the search is over or a vote is
+        pending (the campaign runs ``next_runs``)."""
+        if self.failed is not None or self.design_limit is not None or self.pending():
             return []
         if not self.points:
             if self.prediction is not None:
@@ -107,7 +192,7 @@ class Series:
                 # decays (measured: FS-LQG at 1.05 V_f, README): look there first.
                 first = [JUST_ABOVE * self.v_f] + [v for v in first if v > JUST_ABOVE * self.v_f * (1 + 1e-9)][:1]
             return [round(v, SPEED_DECIMALS) for v in first]
-        if len(self.points) >= self.max_runs:
+        if len(self.primaries()) >= self.max_runs:
             return []
         v = self._next()
         done = {speed_of(p) for p in self.points}
@@ -145,7 +230,7 @@ class Series:
 
     def unknown(self) -> list[dict]:
         """The points run whose side could not be told (not identified), by speed."""
-        return sorted((p for p in self.points if _side(p) == 0), key=speed_of)
+        return [p for p in self.primaries() if _side(p) == 0]
 
     def _short_of_unknown(self, anchor: float, x: float) -> float | None:
         """An extension from ``anchor`` to ``x`` (m/s), stopped short of a speed already run and not
@@ -166,8 +251,24 @@ class Series:
         br = _bracket(self.known())
         return None if br is None else (speed_of(br[0]), speed_of(br[1]))
 
+    def votes(self) -> str:
+        """The votes held, e.g. "31.46 m/s growing in 1 of 3 seeds" ("" when none)."""
+        out = []
+        for side, _, votes in self.decided():
+            if votes is None:
+                continue
+            up, none = sum(_side(q) > 0 for q in votes), sum(_side(q) == 0 for q in votes)
+            out.append(f"{speed_of(votes[0]):.4g} m/s growing in {up} of {len(votes)} seeds"
+                       + (f" ({none} not identified)" if none else "") + (": decaying" if side < 0 else ": growing"))
+        return ", ".join(out)
+
     def result(self) -> tuple:
-        """A ``HEADER`` row: (config, mode, controller, flutter speed m/s, frequency Hz, method)."""
+        """A ``HEADER`` row: (config, mode, controller, flutter speed m/s, frequency Hz, method); the method
+        ends with the votes held ("; votes: ...", ``votes``) when there were any."""
+        row, v = self._result(), self.votes()
+        return row if not v or self.failed is not None else (*row[:5], f"{row[5]}; votes: {v}")
+
+    def _result(self) -> tuple:
         head = (self.config, self.mode, self.controller)
         if self.failed is not None:
             return (*head, "", "", f"failed: {self.failed}")
@@ -187,7 +288,7 @@ class Series:
             return (*head, v, fa + w * (fb - fa) if math.isfinite(fb) else fa, CROSSING)
         if known and all(_side(p) < 0 for p in known):
             vt = speed_of(known[-1])
-            why = "the search's maximum" if vt >= self.v_max * (1 - 1e-9) else f"{len(self.points)} runs"
+            why = "the search's maximum" if vt >= self.v_max * (1 - 1e-9) else f"{len(self.primaries())} {'speeds' if self.votes() else 'runs'}"
             if self.design_limit is not None:
                 why = f"no {self.controller} design at {self.design_limit:.4g} m/s"
             above = [p for p in self.unknown() if speed_of(p) > vt]

@@ -29,7 +29,7 @@ def _kind(method: str) -> str:
 
 
 def _found(method: str) -> bool:
-    return method == fc.CROSSING or method.startswith("bracket top")
+    return method.startswith((fc.CROSSING, "bracket top"))  # a crossing's method may end with its votes
 
 
 def _cell(row, bracket=None) -> str:
@@ -91,7 +91,7 @@ def emulation_error(rows, configs, controllers) -> str:
         line = [str(cid)]
         for c in controllers:
             t, e = idx.get((cid, "truth", c)), idx.get((cid, "emulated", c))
-            if t is None or e is None or t[5] != fc.CROSSING or e[5] != fc.CROSSING:  # both found, not a bound or a stop
+            if t is None or e is None or not t[5].startswith(fc.CROSSING) or not e[5].startswith(fc.CROSSING):  # both found, not a bound or a stop
                 line += ["-", "-"]
                 continue
             ft, fe = _num(t[4]), _num(e[4])

@@ -17,8 +17,9 @@ def read_csv(path: Path) -> list[dict]:
         return list(csv.DictReader(fh))
 
 
-def point(speed, status, growth, frequency=0.7):
-    return {"point": {"speed_m_s": speed}, "status": status, "growth_rate_1_s": growth, "frequency_hz": frequency}
+def point(speed, status, growth, frequency=0.7, seed=None, run_status=""):
+    return {"point": {"speed_m_s": speed, **({} if seed is None else {"seed": seed})}, "status": status,
+            "growth_rate_1_s": growth, "frequency_hz": frequency, "run_status": run_status}
 
 
 def series(**kw):
@@ -37,6 +38,8 @@ def test_a_law_is_first_run_just_above_the_open_loops_flutter_and_bracketed_from
     law = fc.Series(0, "truth", "FS-LQG", 30.0, None, True)
     assert law.next_speeds() == [31.5, 36.0]  # 1.05 V_f, then 1.2 V_f
     law.points = [point(31.5, "stopped by the interlock (growing response)", 0.02), point(36.0, "decaying", -0.04)]
+    assert law.next_speeds() == [] and law.next_runs() == [(31.5, 2), (31.5, 3)]  # a law's growth verdict: the vote first
+    law.points += [point(31.5, "growing", 0.03, seed=2), point(31.5, "stopped by the interlock (growing response)", 0.01, seed=3)]
     (v,) = law.next_speeds()
     assert v == pytest.approx(round(31.5 / 1.15, 3))  # unstable at the lowest speed: below it, not above 36
     law.points.append(point(v, "decaying", -0.03))
@@ -130,6 +133,103 @@ def test_a_laws_design_limit_ends_the_search_with_a_lower_bound():
     s.design_limit = 49.7
     assert s.next_speeds() == []
     assert s.result()[3] == 37.4 and s.result()[5] == "lower bound (stable up to 37.4 m/s, no FS-Hinf design at 49.7 m/s)"
+
+
+GROWTH_STOP = "stopped by the interlock (growing response)"
+
+
+def law(seed=1):
+    return fc.Series(0, "truth", "FS-Hinf-set", 30.0, None, True, seed=seed)
+
+
+def test_a_law_on_growth_verdict_asks_the_next_two_seeds_at_its_speed():
+    s = law()
+    s.points = [point(31.5, GROWTH_STOP, 0.03, run_status="aborted: growing response: ..."), point(36.0, "decaying", -0.5)]
+    assert s.next_runs() == [(31.5, 2), (31.5, 3)] and s.next_speeds() == []
+    s = law(seed=5)  # the campaign's seed s: s+1 and s+2
+    s.points = [point(31.5, "decaying", -0.2, seed=5), point(36.0, "growing", 0.02, seed=5)]
+    assert s.next_runs() == [(36.0, 6), (36.0, 7)]
+    s.points.append(point(36.0, "decaying", -0.1, seed=6))
+    assert s.next_runs() == [(36.0, 7)]  # only the missing one
+
+
+def test_an_outvoted_growth_is_the_decaying_side_and_the_search_moves_up():
+    s = law()
+    s.points = [point(31.5, GROWTH_STOP, 0.03), point(36.0, "decaying", -0.04),
+                point(31.5, "decaying", -0.5, seed=2), point(31.5, "decaying", -0.3, seed=3)]
+    assert s.known()[0]["growth_rate_1_s"] == -0.3  # the decaying majority's upper median
+    (v,) = s.next_speeds()  # both below: up past 36, toward the secant's zero of (31.5, -0.3), (36, -0.04)
+    assert v == pytest.approx(round(1.02 * (31.5 + 4.5 * 0.3 / 0.26), 3)) and s.next_runs() == [(v, 1)]
+    s.max_runs = 2
+    assert s.next_runs() == []  # max_runs counts speeds: 2, not the 4 records
+    assert s.result()[3] == 36.0 and s.result()[5] == ("lower bound (stable up to 36 m/s, 2 speeds); "
+                                                       "votes: 31.5 m/s growing in 1 of 3 seeds: decaying")
+
+
+def test_a_confirmed_growth_stays_growing_and_its_rate_is_the_majoritys():
+    s = law()
+    s.points = [point(30.0, "decaying", -0.2, frequency=0.6), point(31.5, "growing", 0.03, frequency=0.7),
+                point(31.5, "growing", 0.05, frequency=0.8, seed=2), point(31.5, "decaying", -0.4, seed=3)]
+    assert s.pending() == [] and s.bracket() == (30.0, 31.5)
+    row = s.result()  # the growing pair's upper median, +0.05: the zero at 30 + 1.5 x 0.2 / 0.25
+    assert row[3] == pytest.approx(31.2) and row[4] == pytest.approx(0.76)
+    assert row[5] == f"{fc.CROSSING}; votes: 31.5 m/s growing in 2 of 3 seeds: growing"
+    from rig.report.flutter_campaign import gain_pct
+
+    assert gain_pct(row, (0, "truth", "none", 30.0, 0.7, fc.CROSSING)) == "+4.0 %"  # the report reads a voted crossing
+
+
+def test_a_record_not_identified_casts_no_vote_and_a_tie_is_growing():
+    from rig.aero.law_on import AT_FLOOR
+
+    s = law()
+    s.points = [point(30.0, "decaying", -0.2), point(31.5, "growing", 0.03),
+                point(31.5, "decaying", -0.4, seed=2), point(31.5, AT_FLOOR, math.nan, seed=3)]
+    assert s.bracket() == (30.0, 31.5) and s.votes() == "31.5 m/s growing in 1 of 3 seeds (1 not identified): growing"
+
+
+def test_the_open_loop_and_an_amplitude_stop_are_not_voted():
+    s = series()
+    s.points = [point(29.1, "decaying", -0.04), point(30.9, GROWTH_STOP, 0.02)]
+    assert s.pending() == [] and s.next_runs() == [] and s.result()[5] == fc.CROSSING
+    s = law()
+    s.points = [point(31.5, "decaying", -0.3), point(36.0, "stopped by the interlock", math.nan,
+                                                      run_status="aborted: accelerometer 2 saturated for 0.050 s within 0.5 s (t = 3 s)")]
+    assert s.pending() == [] and s.next_runs() == [(round(31.5 + 0.5 * 4.5, 3), 1)]  # narrowed, no vote
+    s.points = [point(31.5, "decaying", -0.3), point(36.0, "decaying", -0.2)]
+    assert s.pending() == []  # a decaying verdict is not voted
+
+
+def test_a_rerun_on_the_stored_points_asks_for_the_same_runs_and_nothing_new():
+    def oracle(v, seed):  # growth from a fit in seed 1 up to 40 m/s (noise), real flutter at 41
+        g = 0.02 if v >= 41 else 0.01 if seed == 1 else -0.3
+        return point(v, "growing" if g > 0 else "decaying", g, seed=seed)
+
+    def walk(store):
+        s, asked = law(), []
+        s.max_runs = 8
+        while runs_ := s.next_runs():
+            asked += runs_
+            s.points += [store.setdefault(r, oracle(*r)) for r in runs_]
+        return s, asked
+
+    store = {}
+    first, asked = walk(store)
+    assert any(seed > 1 for _, seed in asked) and 40 < first.result()[3] <= 41.5
+    n = len(store)
+    again, asked_again = walk(store)
+    assert asked_again == asked and len(store) == n and again.result() == first.result()
+
+
+def test_a_votes_runs_are_keyed_by_their_seed_and_the_campaign_seeds_keys_unchanged(tmp_path):
+    spec = fc.FlutterCampaignSpec(out=tmp_path / "fc", configs=[0], modes=["truth"], controllers=["none", "FS-LQG"])
+    inputs = fc.check(spec)
+    s = fc.Series(0, "truth", "FS-LQG", 30.0, None, True)
+    pt, key = fc.point_spec(s, 31.5, spec, inputs)
+    assert (pt, key) == fc.point_spec(s, 31.5, spec, inputs, 1) and pt["seed"] == 1 and "_s" not in key
+    pt2, key2 = fc.point_spec(s, 31.5, spec, inputs, 2)
+    assert pt2["seed"] == 2 and key2.startswith("cfg0_truth_FS-LQG_31p5_s2_") and key2[-16:] != key[-16:]
+    assert fc.manifest(spec, inputs)["search"]["law_on_vote"]["seeds"] == 3
 
 
 # ---------------------------------------------------------------- one series on the rig
