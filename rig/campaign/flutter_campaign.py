@@ -361,7 +361,7 @@ def manifest(spec: FlutterCampaignSpec, inputs: Inputs) -> dict:
             "search": {"first_pair": FIRST_PAIR, "just_above": JUST_ABOVE, "stable_start": STABLE_START, "steps": [MIN_STEP, MAX_STEP],
                        "tight": TIGHT, "law_on_vote": {"seeds": VOTE_SEEDS, "on": "the first run's growth read from a fit (growing, or "
                        "stopped on the growing-response rule)", "side": "decaying when more records decay than grow; not identified: no vote; "
-                       "tie: growing", "rate": "the majority's upper median"}},
+                       "tie: growing", "rate": "the upper median of the majority's fitted rates"}},
             "format_version": FORMAT_VERSION}
 
 

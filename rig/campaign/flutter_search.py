@@ -19,8 +19,10 @@ side). An amplitude stop (saturation, a stroke limit) is evidence in the respons
 a fit in the floor, and is not re-run; neither is a decaying verdict (a false decay would need the
 noise to hide a growth the burst starts well above the floor). The open loop is not voted: near its
 flutter its record stands well above the noise floor for the whole decay. The speed's growth rate
-(for the secant and the crossing) is its majority side's upper median (the median of three; of two,
-the larger: on either side of the crossing the one that moves it down). ``max_runs`` counts speeds,
+(for the secant and the crossing) is the upper median of its majority side's fitted rates (the
+median of three; of two, the larger: on either side of the crossing the one that moves it down; a
+stop or a fall to the floor has no rate to interpolate on and stands for the speed only when no
+record of the majority has one). ``max_runs`` counts speeds,
 not records: a vote does not shorten the search.
 """
 
@@ -73,12 +75,13 @@ def _vote_rank(p: dict) -> float:
 
 def voted(records: list[dict]) -> tuple[int, dict]:
     """(side, the record standing for the speed) from one speed's records: decaying (-1) when more
-    decay than grow (a record not identified casts no vote; a tie is growing); the majority's upper
-    median by growth rate (a stop ranks fastest, a fall to the floor slowest)."""
+    decay than grow (a record not identified casts no vote; a tie is growing); the upper median by
+    growth rate of the majority's records with a fitted rate (the secant's), of all the majority's
+    when none has one."""
     down = [p for p in records if _side(p) < 0]
     up = [p for p in records if _side(p) > 0]
     side, majority = (-1, down) if len(down) > len(up) else (1, up)
-    ranked = sorted(majority, key=_vote_rank)
+    ranked = sorted([p for p in majority if math.isfinite(p["growth_rate_1_s"])] or majority, key=_vote_rank)
     return side, ranked[len(ranked) // 2]
 
 

@@ -111,8 +111,11 @@ def report_markdown(result: fc.FlutterCampaignResult) -> str:
         "law on, sized to the law's predicted noise floor within the stroke, `rig.aero.law_on.burst_volts`, its volts in each "
         f"run's amplitude_v), {spec.decay_s:g} s of free decay, "
         "ERA on the encoders, with a law on the envelope above the floor (`rig.aero.wind_tunnel`); "
-        f"seed {spec.seed}; at most {spec.max_runs} runs per series, the search "
-        f"up to {spec.max_factor:g} x the open loop's p-method flutter speed.\n",
+        f"seed {spec.seed}; at most {spec.max_runs} speeds per series, the search "
+        f"up to {spec.max_factor:g} x the open loop's p-method flutter speed. With a law on, a speed whose seed-{spec.seed} "
+        f"run reads growth from a fit (growing, or stopped on the growing-response rule) is run again at seeds {spec.seed + 1} "
+        f"and {spec.seed + 2}, and its side is the {fc.VOTE_SEEDS} records' vote (`rig.campaign.flutter_search`; the methods "
+        "table lists the votes).\n",
         f"{counts['ran']} runs ran, {counts['reused']} reused from the folder, {counts['failed']} failed; "
         f"{counts['wall_s']:.1f} s wall on {result.executor}; the runs of these series cost {counts['cpu_s']:.0f} CPU s "
         "(their workers' process time, reused runs included).\n",
@@ -137,8 +140,8 @@ def report_markdown(result: fc.FlutterCampaignResult) -> str:
          for c, p in sorted(result.predictions.items()) if c in configs]))
     text.append("### Methods\n\n" + markdown(["config", "mode", "controller", "method"], [r[:3] + (r[5],) for r in result.rows]))
     text.append("### Runs (wind_tunnel.csv)\n\n" + markdown(
-        ["config", "mode", "controller", "speed (m/s)", "frequency (Hz)", "growth rate (1/s)", "status", "run status"],
-        [(p[0], p[1], p[2], f"{p[3]:.3f}", _fmt(p[4], 4), _fmt(p[6], 4), p[7], p[8]) for p in result.points]))
+        ["config", "mode", "controller", "speed (m/s)", "seed", "frequency (Hz)", "growth rate (1/s)", "status", "run status"],
+        [(p[0], p[1], p[2], f"{p[3]:.3f}", p[10], _fmt(p[4], 4), _fmt(p[6], 4), p[7], p[8]) for p in result.points]))
     return "\n".join(text)
 
 

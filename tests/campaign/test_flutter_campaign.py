@@ -177,6 +177,9 @@ def test_a_confirmed_growth_stays_growing_and_its_rate_is_the_majoritys():
     from rig.report.flutter_campaign import gain_pct
 
     assert gain_pct(row, (0, "truth", "none", 30.0, 0.7, fc.CROSSING)) == "+4.0 %"  # the report reads a voted crossing
+    s.points[-2] = point(31.5, "stopped by the interlock", math.nan, seed=2, run_status="aborted: armature gust_left hit its stroke limit")
+    row = s.result()  # a stop has no rate to interpolate on: seed 1's fitted +0.03 stands for the speed
+    assert row[3] == pytest.approx(30 + 1.5 * 0.2 / 0.23) and row[5] == f"{fc.CROSSING}; votes: 31.5 m/s growing in 2 of 3 seeds: growing"
 
 
 def test_a_record_not_identified_casts_no_vote_and_a_tie_is_growing():
