@@ -16,14 +16,16 @@ seeds s+1 .. s+``VOTE_SEEDS``-1, each run stopped by its own interlock as any, a
 is the vote of its records: decaying only when more records decay than grow (a stop of any kind
 counts as growing, a record not identified casts no vote, a tie is growing, the conservative
 side). An amplitude stop (saturation, a stroke limit) is evidence in the response's amplitude, not
-a fit in the floor, and is not re-run; neither is a decaying verdict (a false decay would need the
-noise to hide a growth the burst starts well above the floor). The open loop is not voted: near its
-flutter its record stands well above the noise floor for the whole decay. The speed's growth rate
+a fit in the floor, and is not re-run. Nor is a decaying verdict: the vote confirms an onset, as a
+test engineer does before calling flutter; the failure it answers is the floor's noise read as
+growth (a false decay, noise hiding a growth, stays as possible as before). The open loop is not
+voted: near its flutter its record rides well above the noise floor for the whole decay, where a
+law's sinks into the floor within a couple of periods. The speed's growth rate
 (for the secant and the crossing) is the upper median of its majority side's fitted rates (the
 median of three; of two, the larger: on either side of the crossing the one that moves it down; a
 stop or a fall to the floor has no rate to interpolate on and stands for the speed only when no
-record of the majority has one). ``max_runs`` counts speeds,
-not records: a vote does not shorten the search.
+record of the majority has one). ``max_runs`` counts speeds, not records: a vote does not shorten
+the search.
 """
 
 from __future__ import annotations
