@@ -36,7 +36,8 @@ failed or a design could not be made, 2 for input refused before any work.
 The flutter campaign instead (``rig.campaign.flutter_campaign``): per configuration, tunnel mode
 and loop (the open loop ``none`` and every suppression law, ``rig.aero.suppression.NAMES``), the
 flutter speed from wind-tunnel runs at speeds bracketing the growth rate's zero around the model's
-prediction (at most --max-runs runs, default 4), as content-addressed, resumable runs on the same
+prediction (at most --max-runs speeds, default 4; with a law on, a speed read growing is run at
+the next two seeds and voted), as content-addressed, resumable runs on the same
 executor. Writes DIR/flutter_campaign.csv (config,mode,controller,flutter_speed_m_s,
 flutter_frequency_hz,method), DIR/wind_tunnel.csv (every run), DIR/flutter_campaign.md (the
 tables: configurations x loops per mode, gains in % over the open loop, emulated against truth),
@@ -127,7 +128,7 @@ def wind_tunnel(argv: list[str]) -> int:
                    help="'all' (default: none and every suppression law) or a comma list of none, suppression names, .npz files")
     p.add_argument("--decay", type=float, default=DECAY_S, help=f"free decay per run (s, default {DECAY_S:g})")
     p.add_argument("--seed", type=int, default=1, help="seed of the runs' noise (default 1, as ironbird wind-tunnel)")
-    p.add_argument("--max-runs", type=int, default=fc.MAX_RUNS, help=f"runs per series at most (default {fc.MAX_RUNS})")
+    p.add_argument("--max-runs", type=int, default=fc.MAX_RUNS, help=f"speeds per series at most (default {fc.MAX_RUNS}; a law-on vote's runs not counted)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores; 1: in this process)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port) instead of local workers")
     p.add_argument("--parameters", type=Path, default=None)
