@@ -172,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
         from rig.aero.bench_rows import air_rows
 
         cases += air_rows(prm, article, rig, args.wind_tunnel, volts, args.duration, args.seed)
-    rows = step_benchmark.timed_rows(cases, args.repeat, steps)
+    rows, rounds = step_benchmark.timed_rows(cases, args.repeat, steps)
 
     bare = rows[0][1] / steps
     sim_s = steps * h
@@ -189,10 +189,15 @@ def main(argv: list[str] | None = None) -> int:
     names = [r[0] for r in rows]
     closed_row = rows[names.index("closed loop (10-state controller)")]
     closed = closed_row[1] / steps / bare
-    print(f"\nclosed loop costs {closed:.2f}x bare stepping (goal <= 1.5x)")
+
+    def paired(name: str) -> str:
+        r = sorted(step_benchmark.paired_ratios(rounds, name, rows[0][0]))
+        return f"; each round's own ratio {r[0]:.2f}-{r[-1]:.2f}x, median {float(np.median(r)):.2f}x"
+
+    print(f"\nclosed loop costs {closed:.2f}x bare stepping (best of each row{paired(closed_row[0])}; goal <= 1.5x, issue 18's <= 1.1x)")
     for name, wall, _ in rows:
         if name.startswith("emulated"):
-            print(f"{name} costs {wall / steps / bare:.2f}x bare stepping (goal <= 1.5x; issue 18's <= 1.2x)")
+            print(f"{name} costs {wall / steps / bare:.2f}x bare stepping (best of each row{paired(name)}; goal <= 1.5x; issue 18's <= 1.2x)")
     loop_wall = rows[names.index("open loop (per-sample loop)")][1]
     for name, wall, _ in rows:
         if name.startswith("wind tunnel"):

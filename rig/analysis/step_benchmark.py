@@ -219,26 +219,33 @@ def step_candidates(params: Parameters, config_id: int = 0, duration_s: float = 
     return result
 
 
-def timed_rows(cases, repeat: int, steps: int) -> list[tuple[str, float, str]]:
-    """(name, CPU s, status) per case: the shortest of ``repeat`` rounds, each round running every
-    case once in turn, so a drift of the machine's speed reaches every row of a ratio alike (rows
-    timed one after the other moved the ratios by several per cent between runs). A case that
-    ran fewer than ``steps`` physics steps (stopped by the interlock) is charged per step it ran:
-    its CPU time scaled to the full length, its status saying so."""
+def timed_rows(cases, repeat: int, steps: int) -> tuple[list[tuple[str, float, str]], dict[str, list[float]]]:
+    """(rows, rounds): per case a row (name, CPU s, status), the shortest of ``repeat`` rounds,
+    each round running every case once in turn, so a drift of the machine's speed reaches every
+    row of a ratio alike (rows timed one after the other moved the ratios by several per cent
+    between runs); ``rounds``: name -> each round's CPU s, for ratios paired within a round. A case
+    that ran fewer than ``steps`` physics steps (stopped by the interlock) is charged per step it
+    ran: its CPU time scaled to the full length, its status saying so."""
     times: dict[str, list] = {name: [] for name, _ in cases}
     for _ in range(max(1, repeat)):
         for name, fn in cases:
             t = time.process_time()
             out = fn()
-            times[name].append((time.process_time() - t, out))
+            cpu = time.process_time() - t
+            status, ran = out if isinstance(out, tuple) else (out, steps)
+            times[name].append((cpu * steps / ran if ran < steps else cpu, status, ran))
     rows = []
     for name, _ in cases:
-        wall, out = min(times[name], key=lambda x: x[0])
-        status, ran = out if isinstance(out, tuple) else (out, steps)
+        wall, status, ran = min(times[name], key=lambda x: x[0])
         if ran < steps:
-            wall, status = wall * steps / ran, f"{status} (CPU scaled from its {ran} of {steps} steps)"
+            status = f"{status} (CPU scaled from its {ran} of {steps} steps)"
         rows.append((name, wall, status))
-    return rows
+    return rows, {name: [t[0] for t in times[name]] for name, _ in cases}
+
+
+def paired_ratios(rounds: dict[str, list[float]], name: str, reference: str) -> list[float]:
+    """Each round's CPU time of ``name`` over the same round's ``reference`` (timed_rows' rounds)."""
+    return [a / b for a, b in zip(rounds[name], rounds[reference])]
 
 
 def rollout_threads(article, duration_s: float = 1.0, runs: int = 2, repeat: int = 5) -> list[tuple[str, float, float]]:

@@ -45,9 +45,11 @@ def test_the_bench_interleaves_its_rows_and_charges_a_stopped_run_per_step():
             return out
         return fn
 
-    rows = sb.timed_rows([("a", case("a", "ok")), ("b", case("b", ("aborted: x", 50))), ("c", case("c", ("ok", 100)))], 3, 100)
+    rows, rounds = sb.timed_rows([("a", case("a", "ok")), ("b", case("b", ("aborted: x", 50))), ("c", case("c", ("ok", 100)))], 3, 100)
     assert calls == ["a", "b", "c"] * 3  # every round runs each row once, in turn
     by = {name: (cpu, status) for name, cpu, status in rows}
     assert [r[0] for r in rows] == ["a", "b", "c"] and by["a"][1] == by["c"][1] == "ok"
     assert by["b"][1] == "aborted: x (CPU scaled from its 50 of 100 steps)"
-    assert all(cpu >= 0 for cpu, _ in by.values())
+    assert all(cpu >= 0 for cpu, _ in by.values()) and all(len(rounds[n]) == 3 for n in "abc")
+    assert by["a"][0] == min(rounds["a"]) and by["b"][0] == min(rounds["b"])  # b's rounds already scaled per step
+    assert sb.paired_ratios({"x": [2.0, 3.0], "y": [1.0, 2.0]}, "x", "y") == [2.0, 1.5]
