@@ -101,7 +101,6 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     import numpy as np
 
-    from rig.hardware import actuators, daq
     from rig.model import configurations, params
     from rig import experiment
     from rig.experiment import signals
@@ -125,49 +124,8 @@ def main(argv: list[str] | None = None) -> int:
     samples = rig.n_tare + int(round(args.duration * rig.rate_hz))
     steps = samples * rig.substeps
     h = m.opt.timestep
-    cases = []  # (name, fn): fn() -> status, or (status, physics steps it ran)
-
-    def bare_one_call() -> str:
-        data = rig.article_data()
-        mujoco.mj_step(m, data, steps)
-        return "ok" if data.time > (steps - 1) * h else "reset"
-
-    def bare_per_sample() -> str:
-        data = rig.article_data()
-        for _ in range(samples):
-            mujoco.mj_step(m, data, rig.substeps)
-        return "ok" if data.time > (steps - 1) * h else "reset"
-
     volts = signals.excitation("chirp", args.duration, 1.0, input="both")
-    ao = np.zeros((samples, 4))
-    ao[rig.n_tare + rig.delay:, [0, 2]] = volts[:samples - rig.n_tare - rig.delay]
-    force = actuators.DriveChain(rig.units, rig.dt).run(daq.quantize(ao))
-
-    def bare_driven() -> str:
-        data = rig.article_data()
-        for k in range(samples):
-            data.ctrl[rig.coil_ids] = force[k]
-            mujoco.mj_step(m, data, rig.substeps)
-        return "ok" if data.time > (steps - 1) * h else "reset"
-
-    def bare_driven_quiet() -> str:
-        """As the per-sample loop steps: sensors only on each sample's last substep."""
-        data, opt = rig.article_data(), m.opt
-        flags = int(opt.disableflags)
-        quiet = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
-        for k in range(samples):
-            data.ctrl[rig.coil_ids] = force[k]
-            opt.disableflags = quiet
-            mujoco.mj_step(m, data, rig.substeps - 1)
-            opt.disableflags = flags
-            mujoco.mj_step(m, data)
-        return "ok" if data.time > (steps - 1) * h else "reset"
-
-    cases += [("bare mj_step (one call)", bare_one_call), (f"bare mj_step(nstep={rig.substeps}) per sample", bare_per_sample),
-              ("bare, driven by the chirp's coil forces", bare_driven), ("bare, driven, sensors on last substep", bare_driven_quiet)]
-    for name, ctrl, fast in (("open loop (rollout)", None, True), ("open loop (per-sample loop)", None, False),
-                             ("closed loop (10-state controller)", experiment.random_stable_controller(10, seed=args.seed), False)):
-        cases.append((name, lambda ctrl=ctrl, fast=fast: rig.run(volts, ctrl, args.duration, seed=args.seed, rollout=fast).status))
+    cases = step_benchmark.loop_cases(rig, volts, args.duration, args.seed)
     if args.wind_tunnel > 0:
         from rig.aero.bench_rows import air_rows
 

@@ -21,7 +21,8 @@ machine's other load falls on all of them alike):
 
 The committed setting is the parameter file's: selective mass scaling, Euler at 0.5 ms, Newton
 without warmstart, MuJoCo's automatic (dense, nv < 60) Jacobian, modal dampers thinned at 1 %. ``rollout_threads`` measures ``mujoco.rollout`` with several runs per
-call on one and on several threads (wall time; identical results).
+call on one and on several threads (wall time; identical results). ``loop_cases`` and
+``timed_rows`` are ``ironbird bench``'s rows on the ground and its interleaved timing.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ import numpy as np
 from mujoco import rollout as mj_rollout
 
 from rig.analysis.survey import survey
-from rig.experiment import Rig, signals
+from rig.experiment import Rig, random_stable_controller, signals
 from rig.hardware import actuators, daq
 from rig.model import configurations, linear
 from rig.model.build import build_article
@@ -217,6 +218,60 @@ def step_candidates(params: Parameters, config_id: int = 0, duration_s: float = 
         result.append(CandidateRow(cand.name, us, float(np.median(t) / min(t) - 1), (1.0 / daq.SAMPLE_RATE_HZ) / per_sample,
                                    per_sample / base, wraps, radius, fc, dz, other, diff, status))
     return result
+
+
+def loop_cases(rig: Rig, volts: np.ndarray, duration_s: float, seed: int) -> list[tuple[str, object]]:
+    """``ironbird bench``'s rows on the ground, as (name, case) for ``timed_rows``: bare ``mj_step``
+    (one call of every step; one call of ``rig.substeps`` per 500 Hz sample; the same driven by
+    ``volts``' coil forces (the drive chain precomputed), and that with the sensors evaluated only
+    on each sample's last substep, as the per-sample loop steps), then the open loop through
+    ``mujoco.rollout`` and through the per-sample loop and the closed loop with a random stable
+    10-state controller, all on ``volts`` (n, 2) V for ``duration_s`` s, run ``seed``."""
+    m, h = rig.model, rig.model.opt.timestep
+    samples = rig.n_tare + int(round(duration_s * rig.rate_hz))
+    steps = samples * rig.substeps
+    done = lambda data: "ok" if data.time > (steps - 1) * h else "reset"  # noqa: E731 - MuJoCo resets an unstable run's clock
+
+    def bare_one_call() -> str:
+        data = rig.article_data()
+        mujoco.mj_step(m, data, steps)
+        return done(data)
+
+    def bare_per_sample() -> str:
+        data = rig.article_data()
+        for _ in range(samples):
+            mujoco.mj_step(m, data, rig.substeps)
+        return done(data)
+
+    ao = np.zeros((samples, 4))
+    ao[rig.n_tare + rig.delay:, [0, 2]] = volts[:samples - rig.n_tare - rig.delay]
+    force = actuators.DriveChain(rig.units, rig.dt).run(daq.quantize(ao))
+
+    def bare_driven() -> str:
+        data = rig.article_data()
+        for k in range(samples):
+            data.ctrl[rig.coil_ids] = force[k]
+            mujoco.mj_step(m, data, rig.substeps)
+        return done(data)
+
+    def bare_driven_quiet() -> str:
+        data, opt = rig.article_data(), m.opt
+        flags = int(opt.disableflags)
+        quiet = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        for k in range(samples):
+            data.ctrl[rig.coil_ids] = force[k]
+            opt.disableflags = quiet
+            mujoco.mj_step(m, data, rig.substeps - 1)
+            opt.disableflags = flags
+            mujoco.mj_step(m, data)
+        return done(data)
+
+    cases = [("bare mj_step (one call)", bare_one_call), (f"bare mj_step(nstep={rig.substeps}) per sample", bare_per_sample),
+             ("bare, driven by the chirp's coil forces", bare_driven), ("bare, driven, sensors on last substep", bare_driven_quiet)]
+    for name, ctrl, fast in (("open loop (rollout)", None, True), ("open loop (per-sample loop)", None, False),
+                             ("closed loop (10-state controller)", random_stable_controller(10, seed=seed), False)):
+        cases.append((name, lambda ctrl=ctrl, fast=fast: rig.run(volts, ctrl, duration_s, seed=seed, rollout=fast).status))
+    return cases
 
 
 def timed_rows(cases, repeat: int, steps: int) -> tuple[list[tuple[str, float, str]], dict[str, list[float]]]:

@@ -53,3 +53,15 @@ def test_the_bench_interleaves_its_rows_and_charges_a_stopped_run_per_step():
     assert all(cpu >= 0 for cpu, _ in by.values()) and all(len(rounds[n]) == 3 for n in "abc")
     assert by["a"][0] == min(rounds["a"]) and by["b"][0] == min(rounds["b"])  # b's rounds already scaled per step
     assert sb.paired_ratios({"x": [2.0, 3.0], "y": [1.0, 2.0]}, "x", "y") == [2.0, 1.5]
+
+
+def test_the_bench_rows_on_the_ground_run_the_same_steps(prm, configs):
+    from rig.experiment import Rig, signals
+    from rig.model.build import build_article
+
+    rig = Rig(build_article(prm, configs[0]))
+    cases = sb.loop_cases(rig, signals.excitation("chirp", 0.1, 1.0, input="both"), 0.1, 1)
+    assert [n for n, _ in cases][:4] == ["bare mj_step (one call)", f"bare mj_step(nstep={rig.substeps}) per sample",
+                                         "bare, driven by the chirp's coil forces", "bare, driven, sensors on last substep"]
+    assert [n for n, _ in cases][4:] == ["open loop (rollout)", "open loop (per-sample loop)", "closed loop (10-state controller)"]
+    assert all(fn() == "ok" for _, fn in cases)
