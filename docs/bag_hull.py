@@ -20,17 +20,11 @@ import time
 
 import numpy as np
 
-import rig
-from rig.aero import bag_set as bs, ironbird, robust_flutter as rf
+from rig.aero import bag_set as bs, robust_flutter as rf
 from rig.model import configurations as cf, params as pm
 
 prm = pm.load()
-aero = ironbird.aero_parameters(prm.source)
-speeds = np.linspace(aero["speed_min"], aero["speed_max"], int(aero["speed_count"]))
-setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds)
-a0 = rig.build_article(prm, setup.configuration(0))
-basis, _, fit = setup.aeroelastic(a0)
-ranges = cf.sandbag_ranges(setup.configs)
+setup, basis, fit, modes, ranges = bs.nominal_inputs(prm)
 box = bs.BagSet(ranges, prm, "independent")  # its clipping onto the wing, not its set
 ids = sorted(setup.configs)
 # Per configuration and wing: (mass, mass x span, mass x chord fraction); a bare wing (0, 0, 0).
@@ -64,7 +58,7 @@ def member(u: np.ndarray) -> cf.Configuration:
     return config
 
 
-members = bs.Members(basis, rig.normal_modes(a0.model, a0.qpos_eq), fit, setup.density, speeds, prm)
+members = bs.Members(basis, modes, fit, setup.density, setup.speeds, prm)
 for name, band in (("wing", rf.WING_BAND_HZ), ("pendulum", None)):
     t = time.time()
     own = {c: members.flutter(setup.configs[c], band)[0] for c in ids}

@@ -15,24 +15,20 @@ import time
 import numpy as np
 
 import rig
-from rig.aero import bag_set as bs, ironbird, robust_flutter as rf
+from rig.aero import bag_set as bs, robust_flutter as rf
 from rig.aero.rfa import p_sweep
 from rig.campaign.flutter_margin import first_crossings
 from rig.model import configurations as cf, params as pm
 
 prm = pm.load()
-aero = ironbird.aero_parameters(prm.source)
-speeds = np.linspace(aero["speed_min"], aero["speed_max"], int(aero["speed_count"]))
-setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds)
-a0 = rig.build_article(prm, setup.configuration(0))
-basis, _, fit = setup.aeroelastic(a0)
-ranges = cf.sandbag_ranges(setup.configs)
+setup, basis, fit, modes, ranges = bs.nominal_inputs(prm)
+speeds = setup.speeds
 searches = {"default": {}, "seed 1": {"seed": 1}, "dense": {"n_random": 64, "starts": 4, "min_step": 1 / 512, "max_calls": 400}}
 for name, band in (("pendulum", None), ("wing", rf.WING_BAND_HZ)):
     for structure in ("repeated", "independent"):
         s = bs.BagSet(ranges, prm, structure)
         for label, options in searches.items():
-            members = bs.Members(basis, rig.normal_modes(a0.model, a0.qpos_eq), fit, setup.density, speeds, prm)
+            members = bs.Members(basis, modes, fit, setup.density, speeds, prm)
             t = time.time()
             r = bs.worst_case(members, s, band, **options)
             print(f"{name:8s} {structure:11s} {label:8s} {r.robust_speed:7.3f} m/s {r.robust_frequency_hz:.3f} Hz  "
@@ -48,7 +44,7 @@ for name, band in (("pendulum", None), ("wing", rf.WING_BAND_HZ)):
 # each member's own p-method flutter (its own modes and Roger fit, as ``ironbird flutter``) beside its
 # matrices on the nominal modes.
 
-members = bs.Members(basis, rig.normal_modes(a0.model, a0.qpos_eq), fit, setup.density, speeds, prm)
+members = bs.Members(basis, modes, fit, setup.density, speeds, prm)
 for name, band, key in (("pendulum", None, "first"), ("wing", rf.WING_BAND_HZ, "wing")):
     r = bs.worst_case(members, bs.BagSet(ranges, prm, "independent"), band)
     b, _, own_fit = setup.aeroelastic(rig.build_article(prm, r.member))

@@ -242,3 +242,20 @@ def worst_case(members: Members, bag_set: BagSet, band_hz=None, **search_options
     samples = tuple((describe(bag_set.configuration(x)), s) for x, s in first)
     return rf.RobustFlutter(bag_set.structure, V0, f0, Vr, fr, physical(worst), NAMES, (), "upper", band_hz,
                             members.controller is not None, samples, members.built, worst)
+
+
+def nominal_inputs(prm) -> tuple:
+    """(setup, basis, fit, modes, ranges) a bag-set study starts from: the flutter setup on the
+    parameter file's [aero] speed grid (``ironbird.FlutterSetup``), configuration 0's flutter
+    modes (``basis``), Roger fit and normal modes, and the configurations' ``sandbag_ranges``;
+    ``Members(basis, modes, fit, setup.density, setup.speeds, prm)`` caches the members."""
+    import rig
+    from rig.aero import ironbird
+    from rig.model.configurations import sandbag_ranges
+
+    aero = ironbird.aero_parameters(prm.source)
+    speeds = np.linspace(aero["speed_min"], aero["speed_max"], int(aero["speed_count"]))
+    setup = ironbird.FlutterSetup(prm, aero, aero["mach"], aero["density"], speeds)
+    a0 = rig.build_article(prm, setup.configuration(0))
+    basis, _, fit = setup.aeroelastic(a0)
+    return setup, basis, fit, rig.normal_modes(a0.model, a0.qpos_eq), sandbag_ranges(setup.configs)
