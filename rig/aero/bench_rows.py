@@ -1,7 +1,7 @@
 """``ironbird bench``'s rows in air: the virtual wind tunnel (the load per physics step, held
 per sample from its start, and held per sample at its midpoint: ``tunnel.HOLDS``) and the dry
-wind tunnel (``--mode emulated`` as the hardware runs it), on the bench's chirp, timed by the
-bench's own ``best``."""
+wind tunnel (``--mode emulated`` as the hardware runs it), on the bench's chirp, as cases for
+the bench's interleaved timing (``rig.analysis.step_benchmark.timed_rows``)."""
 
 from __future__ import annotations
 

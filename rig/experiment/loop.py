@@ -131,7 +131,7 @@ class Rig:
         if hook_substeps is not None and int(hook_substeps) != self.substeps:
             name = getattr(physics_hook, "name", type(physics_hook).__name__)
             raise RigInputError(f"physics hook {name!r} counts {hook_substeps} physics steps per sample; this rig takes "
-                                f"{self.substeps} ({self.model.opt.timestep * 1e3:g} ms steps at {self.rate_hz:g} Hz): "
+                                f"{self.substeps} ({h * 1e3:g} ms steps at {self.rate_hz:g} Hz): "
                                 f"build it with substeps={self.substeps} (Rig.substeps)")
         steps = delay_s / h if isinstance(delay_s, (int, float)) and math.isfinite(delay_s) else -1.0
         if steps < 0:
